@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Configures (first time only) and builds liotrack in Release into build/.
+# Warnings are errors, as in CI. Extra arguments go to the first cmake configure.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build_dir="${LIOTRACK_BUILD_DIR:-build}"
+if [ ! -f "$build_dir/build.ninja" ]; then
+  mkdir -p "$build_dir"
+  launcher=()
+  command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIOTRACK_WERROR=ON \
+    "${launcher[@]}" "$@" >"$build_dir/configure.log" 2>&1 || {
+      cat "$build_dir/configure.log" >&2; exit 1; }
+fi
+if [ -t 1 ]; then
+  exec cmake --build "$build_dir"
+fi
+# In a pipe (CI): only warnings, errors and the final line, not one line per object file.
+set +e
+cmake --build "$build_dir" 2>&1 | grep -vE '^\[[0-9]+/[0-9]+\] (Building|Linking|Automatic|Generating)'
+status=${PIPESTATUS[0]}
+exit "$status"
