@@ -18,6 +18,6 @@ InputError::InputError(std::string path, std::size_t line, const std::string& me
       reason_(message) {}
 
 ConfigError::ConfigError(std::string field, const std::string& message)
-    : std::invalid_argument(field + ": " + message), field_(std::move(field)) {}
+    : std::invalid_argument(field + ": " + message), field_(std::move(field)), reason_(message) {}
 
 }  // namespace liotrack

@@ -32,9 +32,12 @@ class ConfigError : public std::invalid_argument {
  public:
   ConfigError(std::string field, const std::string& message);
   [[nodiscard]] const std::string& field() const noexcept { return field_; }
+  /// The message without the `field: ` prefix.
+  [[nodiscard]] const std::string& reason() const noexcept { return reason_; }
 
  private:
   std::string field_;
+  std::string reason_;
 };
 
 }  // namespace liotrack

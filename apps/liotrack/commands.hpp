@@ -1,0 +1,10 @@
+#pragma once
+// Every subcommand registers itself on the top-level app.
+
+#include <CLI/CLI.hpp>
+
+namespace liotrack::cli {
+
+void register_config(CLI::App& app);
+
+}  // namespace liotrack::cli

@@ -1,0 +1,49 @@
+#pragma once
+// Options and helpers shared by every subcommand.
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <string>
+#include <vector>
+
+#include "config_binding.hpp"
+#include "liotrack/core/warnings.hpp"
+
+namespace liotrack::cli {
+
+struct CommonOptions {
+  std::vector<std::string> config_files;  ///< --config FILE (repeatable, applied in order)
+  std::vector<std::string> sets;          ///< --set key=value (repeatable, after the files)
+  bool verbose = false;
+  bool quiet = false;
+  bool print_config = false;              ///< --print-config: dump the effective config and exit
+};
+
+/// Adds --config, --set, --verbose, --quiet, --print-config to a subcommand.
+void add_common_options(CLI::App& cmd, CommonOptions& opts);
+
+/// Configures spdlog from --verbose/--quiet (stderr, no timestamps).
+void setup_logging(const CommonOptions& opts);
+
+/// A WarningSink that logs through spdlog, printing each distinct message at most
+/// `max_repeats` times and then a count at exit.
+WarningSink log_warnings(const std::string& source);
+
+/// The command line as typed, for reports.
+std::string command_line();
+void set_command_line(int argc, char** argv);
+
+/// Loads the config of a subcommand: defaults, --config files, --set overrides, validate().
+/// With --print-config, prints the effective YAML to stdout and returns false.
+template <class C>
+bool resolve_config(C& config, const CommonOptions& opts) {
+  load_config(config, opts.config_files, opts.sets);
+  if (opts.print_config) {
+    std::fputs(dump_yaml(config).c_str(), stdout);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace liotrack::cli
