@@ -3,8 +3,24 @@
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(src ${bench_srcs})
   get_filename_component(name ${src} NAME_WE)
+  # <module>_bench.cpp links liotrack::<module> (plus io and sim, which provide the data), so
+  # one module's build problem does not block the other benchmarks.
+  string(REGEX REPLACE "_bench$" "" module ${name})
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE liotrack::pipeline liotrack::sim liotrack::fusion
-                        liotrack::eval benchmark::benchmark)
+  if(TARGET liotrack_${module})
+    target_link_libraries(${name} PRIVATE liotrack::${module})
+  endif()
+  target_link_libraries(${name} PRIVATE liotrack::io liotrack::sim benchmark::benchmark)
   liotrack_warnings(${name})
 endforeach()
+
+# PCL comparison benchmarks (bench/pcl/*.cpp), only when the PCL adapter liotrack::pcl is built.
+if(TARGET liotrack_pcl)
+  file(GLOB pcl_bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pcl/*.cpp)
+  foreach(src ${pcl_bench_srcs})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE liotrack::pcl benchmark::benchmark)
+    liotrack_warnings(${name})
+  endforeach()
+endif()

@@ -4,7 +4,7 @@ liotrack_add_module(core      DEPS Eigen3::Eigen)
 liotrack_add_module(geometry  DEPS liotrack::core Eigen3::Eigen)
 liotrack_add_module(cloud     DEPS liotrack::geometry PRIVATE_DEPS tsl::robin_map TBB::tbb)
 liotrack_add_module(io        DEPS liotrack::cloud PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::GEOGRAPHICLIB)
-liotrack_add_module(sim       DEPS liotrack::io PRIVATE_DEPS TBB::tbb PkgConfig::GEOGRAPHICLIB)
+liotrack_add_module(sim       DEPS liotrack::io PRIVATE_DEPS TBB::tbb PkgConfig::GEOGRAPHICLIB PkgConfig::CAIRO)
 liotrack_add_module(mapping   DEPS liotrack::cloud PRIVATE_DEPS tsl::robin_map TBB::tbb)
 liotrack_add_module(odometry  DEPS liotrack::mapping liotrack::io PRIVATE_DEPS Ceres::ceres TBB::tbb)
 liotrack_add_module(detection DEPS liotrack::mapping liotrack::io PRIVATE_DEPS TBB::tbb)
@@ -16,7 +16,7 @@ liotrack_add_module(report    DEPS liotrack::eval PRIVATE_DEPS PkgConfig::CAIRO 
 
 # PCL adapter: conversion to and from pcl::PointCloud, only when PCL is present.
 if(LIOTRACK_WITH_PCL)
-  find_package(PCL 1.13 QUIET COMPONENTS common search segmentation kdtree)
+  find_package(PCL 1.13 QUIET COMPONENTS common search segmentation kdtree filters)
   file(GLOB pcl_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pcl/*.cpp)
   if(PCL_FOUND AND pcl_srcs)
     message(STATUS "liotrack: PCL ${PCL_VERSION} found, building liotrack::pcl")

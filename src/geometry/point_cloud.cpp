@@ -23,14 +23,14 @@ void select_field(const V& in, V& out, std::span<const std::size_t> idx) {
 }
 
 template <class V>
-void append_field(V& dst, const V& src, bool dst_was_empty, const char* name) {
-  if (dst_was_empty) {
-    dst = src;
-    return;
-  }
+void check_same_presence(const V& dst, const V& src, const char* name) {
   if (dst.empty() != src.empty()) {
     throw std::logic_error(std::string("PointCloud::append: field '") + name + "' present in one cloud only");
   }
+}
+
+template <class V>
+void append_field(V& dst, const V& src) {
   dst.insert(dst.end(), src.begin(), src.end());
 }
 
@@ -69,6 +69,12 @@ void PointCloud::check_consistent() const {
 }
 
 PointCloud PointCloud::select(std::span<const std::size_t> idx) const {
+  for (std::size_t i : idx) {
+    if (i >= points.size()) {
+      throw std::out_of_range("PointCloud::select: index " + std::to_string(i) + " for " +
+                              std::to_string(points.size()) + " points");
+    }
+  }
   PointCloud out;
   select_field(points, out.points, idx);
   select_field(intensity, out.intensity, idx);
@@ -80,13 +86,23 @@ PointCloud PointCloud::select(std::span<const std::size_t> idx) const {
 }
 
 void PointCloud::append(const PointCloud& other) {
-  const bool was_empty = points.empty();
-  append_field(intensity, other.intensity, was_empty, "intensity");
-  append_field(time, other.time, was_empty, "time");
-  append_field(ring, other.ring, was_empty, "ring");
-  append_field(label, other.label, was_empty, "label");
-  append_field(semantic, other.semantic, was_empty, "semantic");
-  points.insert(points.end(), other.points.begin(), other.points.end());
+  if (other.empty()) return;
+  if (points.empty()) {
+    *this = other;
+    return;
+  }
+  // Check every field before changing any, so that a throw leaves *this unchanged.
+  check_same_presence(intensity, other.intensity, "intensity");
+  check_same_presence(time, other.time, "time");
+  check_same_presence(ring, other.ring, "ring");
+  check_same_presence(label, other.label, "label");
+  check_same_presence(semantic, other.semantic, "semantic");
+  append_field(intensity, other.intensity);
+  append_field(time, other.time);
+  append_field(ring, other.ring);
+  append_field(label, other.label);
+  append_field(semantic, other.semantic);
+  append_field(points, other.points);
 }
 
 std::size_t PointCloud::remove_non_finite() {

@@ -27,7 +27,9 @@ struct Box3 {
   static Box3 from_pose(const SE3& T_frame_box, const Vec3& size);
 
   /// The box expressed in another frame: T_other_frame * box. Roll and pitch of the transform
-  /// are dropped (boxes stay upright); the heading follows the rotated x axis.
+  /// are dropped (boxes stay upright); the heading follows the rotated x axis (its azimuth;
+  /// 0 if the transform turns the box x axis vertical). Exact round trip only for transforms
+  /// that rotate about z.
   [[nodiscard]] Box3 transformed(const SE3& T_other_frame) const;
 
   /// The 8 corners: bottom face (z = -h/2) counter-clockwise from (+l/2, +w/2), then the top face.
@@ -36,7 +38,7 @@ struct Box3 {
   /// Whether p lies inside the box grown by `margin` (m) on every side (negative shrinks).
   [[nodiscard]] bool contains(const Vec3& p, double margin = 0.0) const;
 
-  /// The same box with yaw + pi (identical as a set of points).
+  /// The same box with yaw + pi, wrapped to (-pi, pi] (identical as a set of points).
   [[nodiscard]] Box3 flipped() const;
 };
 
@@ -53,7 +55,8 @@ struct Box2 {
   [[nodiscard]] bool empty() const { return !(x2 > x1 && y2 > y1); }
   /// From COCO's [x, y, width, height].
   static Box2 from_xywh(double x, double y, double w, double h) { return {x, y, x + w, y + h}; }
-  /// Intersection with the image [0, width] x [0, height].
+  /// Intersection with the image [0, width] x [0, height]; a box outside the image becomes
+  /// empty(). Throws std::invalid_argument unless both image sizes are positive.
   [[nodiscard]] Box2 clipped(double image_width, double image_height) const;
 };
 

@@ -51,9 +51,11 @@ struct PointCloud {
   void clear();
   /// Throws std::logic_error when a present field's length differs from points.size().
   void check_consistent() const;
-  /// The points at `indices`, with every present field.
+  /// The points at `indices`, with every present field. Throws std::out_of_range for an
+  /// index >= size().
   [[nodiscard]] PointCloud select(std::span<const std::size_t> indices) const;
-  /// Appends `other` (both must have the same fields present, or this must be empty).
+  /// Appends `other` (both must have the same fields present, or one must be empty). Throws
+  /// std::logic_error otherwise, leaving *this unchanged.
   void append(const PointCloud& other);
   /// Removes the points whose position has a NaN or infinite coordinate; returns how many.
   std::size_t remove_non_finite();

@@ -18,7 +18,8 @@ class Trajectory {
   Trajectory() = default;
   explicit Trajectory(std::vector<StampedPose> poses);
 
-  /// Appends a pose; throws std::invalid_argument when t is not after the last stamp.
+  /// Appends a pose; throws std::invalid_argument when t is not finite or not after the last
+  /// stamp (the constructor checks the same for every pose).
   void push_back(double t, const SE3& T_world_body);
 
   [[nodiscard]] std::size_t size() const { return poses_.size(); }
@@ -29,7 +30,7 @@ class Trajectory {
   [[nodiscard]] auto end() const { return poses_.end(); }
 
   /// Pose at time t by decoupled interpolation (slerp + linear) between the neighbours;
-  /// nullopt outside [front.t, back.t] (extrapolation is the caller's decision).
+  /// nullopt outside [front.t, back.t] or for a NaN t (extrapolation is the caller's decision).
   [[nodiscard]] std::optional<SE3> at(double t) const;
 
   /// Sum of the distances between consecutive positions (m).
