@@ -2,6 +2,7 @@
 add_library(liotrack_testing STATIC testing/testing.cpp)
 target_include_directories(liotrack_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(liotrack_testing PUBLIC liotrack::geometry GTest::gtest)
+target_compile_definitions(liotrack_testing PRIVATE LIOTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 liotrack_warnings(liotrack_testing)
 
 # One test executable per module; each *_test.cpp in tests/<module>/ is part of it.
@@ -17,8 +18,16 @@ liotrack_add_test_suite(tracking  DEPS liotrack::tracking liotrack::sim)
 liotrack_add_test_suite(fusion    DEPS liotrack::fusion liotrack::sim)
 liotrack_add_test_suite(pipeline  DEPS liotrack::pipeline liotrack::sim liotrack::eval)
 liotrack_add_test_suite(eval      DEPS liotrack::eval)
-liotrack_add_test_suite(report    DEPS liotrack::report PkgConfig::CAIRO)
+liotrack_add_test_suite(report    DEPS liotrack::report PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 if(TARGET liotrack_pcl)
   liotrack_add_test_suite(pcl     DEPS liotrack::pcl)
+endif()
+if(TARGET liotrack_rosbag)
+  # The interoperability tests run Debian's python3-rosbag (/usr/bin/python3, not a pyenv one).
+  liotrack_add_test_suite(rosbag  DEPS liotrack::rosbag)
+  if(TARGET rosbag_test)
+    target_compile_definitions(rosbag_test PRIVATE
+        LIOTRACK_ROSBAG_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}/rosbag/fixtures")
+  endif()
 endif()
 add_subdirectory(cli)

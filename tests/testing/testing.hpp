@@ -11,8 +11,8 @@
 
 namespace liotrack::testing {
 
-/// The shared KITTI tracking folder (env LIOTRACK_KITTI_DIR, set by ctest), or nullopt when
-/// it is absent. Use through LIOTRACK_REQUIRE_KITTI(dir).
+/// The shared KITTI tracking folder (env LIOTRACK_KITTI_DIR, set by ctest; else
+/// ../shared/data/kitti-tracking beside the checkout), or nullopt when it is absent. Use through LIOTRACK_REQUIRE_KITTI(dir).
 std::optional<std::filesystem::path> kitti_dir();
 
 /// A fresh, empty folder under the system temp dir, named after the running test.
@@ -36,7 +36,7 @@ Eigen::Matrix<double, Out, In> numeric_jacobian(
   return J;
 }
 
-/// A deterministic generator for the tests (fixed seed per test).
+/// A deterministic generator, reseeded from the test's name at the start of each test.
 std::mt19937_64& rng();
 
 }  // namespace liotrack::testing

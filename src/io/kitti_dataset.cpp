@@ -1,0 +1,245 @@
+#include "liotrack/io/kitti_dataset.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+#include "liotrack/core/errors.hpp"
+#include "liotrack/io/kitti_detections.hpp"
+#include "liotrack/io/kitti_label.hpp"
+#include "liotrack/io/timestamps.hpp"
+
+namespace liotrack {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+bool is_dir(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_directory(p, ec);
+}
+
+std::string numbered(std::size_t i, int digits, const char* ext) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%0*zu%s", digits, i, ext);
+  return buf;
+}
+
+// Number of consecutive files 0, 1, 2, ... named with `digits` digits.
+std::size_t count_numbered(const fs::path& dir, int digits, const char* ext) {
+  std::size_t n = 0;
+  while (is_file(dir / numbered(n, digits, ext))) ++n;
+  return n;
+}
+
+PointCloud load_sweep(const fs::path& file, bool drop_origin, bool derive_time, const KittiSweepConfig& sweep,
+                      const WarningSink& warnings) {
+  PointCloud cloud = read_kitti_bin(file, warnings);
+  if (derive_time) derive_kitti_time_ring(cloud, sweep);  // before dropping: it uses the point order
+  if (drop_origin) {
+    std::vector<std::size_t> keep;
+    keep.reserve(cloud.size());
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      if (!cloud.points[i].isZero(0.0)) keep.push_back(i);
+    }
+    if (keep.size() != cloud.size()) cloud = cloud.select(keep);
+  }
+  return cloud;
+}
+
+void check_classes(const std::vector<std::string>& classes) {
+  for (const std::string& c : classes) {
+    if (c != "Car" && c != "Pedestrian" && c != "Cyclist") {
+      throw ConfigError("classes", "'" + c + "' has no PointRCNN detections (Car, Pedestrian, Cyclist)");
+    }
+  }
+}
+
+}  // namespace
+
+void KittiDatasetConfig::validate() const {
+  require(!split.empty(), "split", "must name a folder (training|testing)");
+  check_classes(classes);
+  require(frame_period > 0.0, "frame_period", "must be > 0 s");
+  sweep.validate();
+}
+
+KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::string& sequence,
+                                           const KittiDatasetConfig& config, WarningSink warnings)
+    : config_(config), warnings_(std::move(warnings)) {
+  config_.validate();
+  const fs::path split = root / config_.split;
+  if (!is_dir(split)) throw InputError(split.string(), "no such folder (KITTI tracking root + split)");
+  info_.name = "kitti-tracking/" + sequence;
+  info_.lidar_rate = 1.0 / config_.frame_period;
+
+  kitti_calib_ = read_kitti_calib(split / "calib" / (sequence + ".txt"));
+  calibration_ = to_calibration(kitti_calib_);
+  const Camera& camera = *calibration_.camera;
+
+  std::size_t n_oxts = 0;
+  if (const fs::path oxts = split / "oxts" / (sequence + ".txt"); is_file(oxts)) {
+    oxts_ = read_oxts_tracking(oxts);
+    T_world_imu_ = oxts_to_poses(oxts_);
+    n_oxts = oxts_.size();
+    info_.has_imu = info_.has_gnss = info_.has_gt_poses = n_oxts > 0;
+  }
+  std::size_t n_sweeps = 0;
+  velodyne_dir_ = split / "velodyne" / sequence;
+  info_.has_lidar = is_dir(velodyne_dir_);
+  if (info_.has_lidar) n_sweeps = count_numbered(velodyne_dir_, 6, ".bin");
+
+  std::size_t n_labels = 0;
+  if (const fs::path lab = split / "label_02" / (sequence + ".txt"); is_file(lab)) {
+    labels_ = kitti_labels_by_frame(read_kitti_labels(lab), camera);
+    n_labels = labels_.size();
+    info_.has_gt_objects = true;
+  }
+  if (config_.detections == KittiDetectionSource::PointRcnn) {
+    std::vector<Object3D> all;
+    for (const std::string& cls : config_.classes) {
+      const fs::path file = root / "detections" / ("pointrcnn_" + cls) / (sequence + ".txt");
+      if (!is_file(file)) throw InputError(file.string(), "missing detection file (detections = pointrcnn)");
+      const auto dets = read_kitti_detections(file, camera);
+      all.insert(all.end(), dets.begin(), dets.end());
+    }
+    detections_ = group_by_frame(all);
+    info_.has_detections = true;
+  }
+
+  // Frame count: the OXTS packets (one a frame) or else the sweeps or labels.
+  std::size_t n = n_oxts > 0 ? n_oxts : (n_sweeps > 0 ? n_sweeps : n_labels);
+  if (info_.has_lidar && n_sweeps != n) {
+    warn(warnings_, info_.name + ": " + std::to_string(n_sweeps) + " sweeps for " + std::to_string(n) +
+                        " frames; using the first " + std::to_string(std::min(n, n_sweeps)));
+    n = std::min(n, n_sweeps);
+  }
+  if (config_.max_frames > 0) n = std::min(n, config_.max_frames);
+  info_.num_frames = n;
+  if (n == 0) throw InputError(split.string(), "sequence " + sequence + " has no OXTS, sweeps or labels");
+  warn(warnings_, info_.name + ": the KITTI tracking layout has no timestamps; frame i is stamped i * " +
+                      std::to_string(config_.frame_period) + " s");
+}
+
+Frame KittiTrackingDataset::frame(std::size_t i) const {
+  if (i >= info_.num_frames) {
+    throw std::out_of_range("KittiTrackingDataset::frame: " + std::to_string(i) + " >= " +
+                            std::to_string(info_.num_frames));
+  }
+  Frame f;
+  f.index = i;
+  f.stamp = static_cast<double>(i) * config_.frame_period;
+  if (info_.has_lidar) {
+    f.cloud = load_sweep(velodyne_dir_ / numbered(i, 6, ".bin"), config_.drop_origin_points,
+                         config_.derive_point_time, config_.sweep, warnings_);
+  }
+  if (i < oxts_.size()) {
+    f.imu.push_back(oxts_imu_sample(oxts_[i], f.stamp));
+    f.gnss.push_back(oxts_gnss_fix(oxts_[i], f.stamp));
+    f.T_world_lidar_gt = T_world_imu_[i] * calibration_.T_lidar_imu.inverse();
+  }
+  if (i < labels_.size()) f.objects_gt = labels_[i];
+  if (i < detections_.size()) f.detections = detections_[i];
+  return f;
+}
+
+void KittiRawConfig::validate() const {
+  require(!calib_file.empty(), "calib_file", "is required (a KITTI tracking/object calibration file)");
+  require(max_gap > 0.0, "max_gap", "must be > 0 s");
+  sweep.validate();
+}
+
+KittiRawDataset::KittiRawDataset(const fs::path& drive_dir, const KittiRawConfig& config, WarningSink warnings)
+    : config_(config), warnings_(std::move(warnings)) {
+  config_.validate();
+  info_.name = "kitti-raw/" + drive_dir.filename().string();
+  const KittiCalib kc = read_kitti_calib(config_.calib_file);
+  calibration_ = to_calibration(kc);
+
+  oxts_ = read_oxts_raw(drive_dir);
+  t0_unix_ = oxts_.t0_unix;
+  T_world_imu_ = oxts_to_poses(oxts_.packets);
+  stamps_ = oxts_.t;
+  if (oxts_.packets.empty()) throw InputError((drive_dir / "oxts" / "timestamps.txt").string(), "no OXTS stamps");
+  info_.has_imu = info_.has_gnss = info_.has_gt_poses = true;
+
+  if (const fs::path vt = drive_dir / "velodyne_points" / "timestamps.txt"; is_file(vt)) {
+    const auto velo = read_kitti_timestamps(vt);
+    if (velo.size() != stamps_.size()) {
+      throw InputError(vt.string(), "has " + std::to_string(velo.size()) + " stamps but oxts/timestamps.txt has " +
+                                        std::to_string(stamps_.size()));
+    }
+    const auto oxts_t0 = read_kitti_timestamps(drive_dir / "oxts" / "timestamps.txt").front();
+    for (std::size_t i = 0; i < velo.size(); ++i) stamps_[i] = velo[i].seconds_since(oxts_t0);
+  }
+
+  velodyne_dir_ = config_.velodyne_dir.empty() ? drive_dir / "velodyne_points" / "data" : fs::path(config_.velodyne_dir);
+  std::size_t n_sweeps = 0;
+  if (is_dir(velodyne_dir_)) {
+    n_sweeps = count_numbered(velodyne_dir_, 10, ".bin");
+    ten_digit_names_ = n_sweeps > 0;
+    if (n_sweeps == 0) n_sweeps = count_numbered(velodyne_dir_, 6, ".bin");
+  } else if (!config_.velodyne_dir.empty()) {
+    throw InputError(velodyne_dir_.string(), "no such folder (velodyne_dir)");
+  }
+  info_.has_lidar = n_sweeps > 0;
+
+  if (!config_.label_file.empty()) {
+    labels_ = kitti_labels_by_frame(read_kitti_labels(config_.label_file), *calibration_.camera);
+    info_.has_gt_objects = true;
+  }
+
+  std::size_t n = stamps_.size();
+  if (info_.has_lidar && n_sweeps != n) {
+    warn(warnings_, info_.name + ": " + std::to_string(n_sweeps) + " sweeps for " + std::to_string(n) +
+                        " OXTS frames; using the first " + std::to_string(std::min(n, n_sweeps)));
+    n = std::min(n, n_sweeps);
+  }
+  if (config_.max_frames > 0) n = std::min(n, config_.max_frames);
+  info_.num_frames = n;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double dt = stamps_[i] - stamps_[i - 1];
+    if (dt > config_.max_gap) {
+      warn(warnings_, info_.name + ": gap of " + std::to_string(dt) + " s between frames " + std::to_string(i - 1) +
+                          " and " + std::to_string(i) + " (max_gap " + std::to_string(config_.max_gap) + " s)");
+    }
+  }
+  if (n > 1) info_.lidar_rate = static_cast<double>(n - 1) / (stamps_[n - 1] - stamps_[0]);
+}
+
+fs::path KittiRawDataset::sweep_path(std::size_t i) const {
+  return velodyne_dir_ / numbered(i, ten_digit_names_ ? 10 : 6, ".bin");
+}
+
+Frame KittiRawDataset::frame(std::size_t i) const {
+  if (i >= info_.num_frames) {
+    throw std::out_of_range("KittiRawDataset::frame: " + std::to_string(i) + " >= " + std::to_string(info_.num_frames));
+  }
+  Frame f;
+  f.index = i;
+  f.stamp = stamps_[i];
+  if (info_.has_lidar) {
+    f.cloud = load_sweep(sweep_path(i), config_.drop_origin_points, config_.derive_point_time, config_.sweep,
+                         warnings_);
+  }
+  // The OXTS packets with previous stamp < t <= stamp (one a frame when the stamps are OXTS's).
+  const auto first = i == 0 ? oxts_.t.begin() : std::upper_bound(oxts_.t.begin(), oxts_.t.end(), stamps_[i - 1]);
+  const auto last = std::upper_bound(oxts_.t.begin(), oxts_.t.end(), stamps_[i]);
+  for (auto it = first; it < last; ++it) {
+    const auto k = static_cast<std::size_t>(it - oxts_.t.begin());
+    f.imu.push_back(oxts_imu_sample(oxts_.packets[k], oxts_.t[k]));
+    f.gnss.push_back(oxts_gnss_fix(oxts_.packets[k], oxts_.t[k]));
+  }
+  // The pose of packet i: raw frame i (the sync data pairs sweep i with packet i).
+  f.T_world_lidar_gt = T_world_imu_[i] * calibration_.T_lidar_imu.inverse();
+  if (i < labels_.size()) f.objects_gt = labels_[i];
+  return f;
+}
+
+}  // namespace liotrack
