@@ -34,6 +34,24 @@ WarningSink log_warnings(const std::string& source);
 std::string command_line();
 void set_command_line(int argc, char** argv);
 
+/// Appends the subcommand's configuration keys with their defaults and units to its --help.
+template <class C>
+void add_config_help(CLI::App& cmd) {
+  cmd.footer([] {
+    std::string yaml = dump_yaml(C{});
+    std::string out =
+        "\nConfiguration keys with their defaults (set them with --set key=value or in a --config file):\n";
+    std::size_t start = 0;
+    while (start < yaml.size()) {
+      const auto end = yaml.find('\n', start);
+      out += "  " + yaml.substr(start, end - start) + "\n";
+      if (end == std::string::npos) break;
+      start = end + 1;
+    }
+    return out;
+  });
+}
+
 /// Loads the config of a subcommand: defaults, --config files, --set overrides, validate().
 /// With --print-config, prints the effective YAML to stdout and returns false.
 template <class C>

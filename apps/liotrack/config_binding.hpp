@@ -211,13 +211,14 @@ class YamlWriter {
   void operator()(const char* name, T& ref, const char* doc = "") {
     out_ << YAML::Key << name << YAML::Value;
     if constexpr (HasFields<T>) {
+      if (doc && *doc) out_ << YAML::Comment(doc);
       out_ << YAML::BeginMap;
       ref.fields(*this);
       out_ << YAML::EndMap;
     } else {
       out_ << to_node(ref);
+      if (doc && *doc) out_ << YAML::Comment(doc);
     }
-    if (doc && *doc) out_ << YAML::Comment(doc);
   }
 
   template <class E, std::size_t N>
@@ -237,6 +238,7 @@ class YamlWriter {
 template <class C>
 std::string dump_yaml(C config) {
   YAML::Emitter out;
+  out.SetDoublePrecision(12);
   out << YAML::BeginMap;
   YamlWriter w(out);
   config.fields(w);
