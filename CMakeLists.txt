@@ -36,6 +36,7 @@ if(LIOTRACK_BUILD_TESTS)
   include(GoogleTest)
   add_subdirectory(tests)
 endif()
+add_subdirectory(viewer)
 
 if(LIOTRACK_BUILD_BENCH)
   find_package(benchmark REQUIRED)

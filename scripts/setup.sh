@@ -9,10 +9,19 @@ packages=(
   libspdlog-dev libfmt-dev libgeographiclib-dev robin-map-dev libcairo2-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpcl-dev
+  libroslz4-dev libbz2-dev python3-rosbag python3-sensor-msgs python3-nav-msgs python3-geometry-msgs
+  python3-visualization-msgs python3-tf2-msgs
 )
 # Extra package groups, installed only when asked for by the scripts that need them.
+#   viewer:  Node.js and npm, which bundle the report's 3D viewer (scripts/setup_viewer.sh);
+#            Debian's packages only when `node` is missing (a Node.js from elsewhere brings its
+#            own npm, and Debian's npm would conflict with it)
+#   browser: the viewer's set plus Chromium for the report's browser test (ctest report.browser)
 case "${LIOTRACK_SETUP_EXTRA:-}" in
-  *browser*) packages+=(chromium nodejs npm) ;;
+  *browser*|*viewer*) command -v node >/dev/null || packages+=(nodejs npm) ;;
+esac
+case "${LIOTRACK_SETUP_EXTRA:-}" in
+  *browser*) packages+=(chromium) ;;
 esac
 
 missing=()

@@ -4,6 +4,6 @@
 # (e.g. -R geometry).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+LIOTRACK_SETUP_EXTRA="${LIOTRACK_SETUP_EXTRA:-} browser" scripts/setup.sh  # + Chromium, Node.js: report.browser
 scripts/build.sh
 ctest --test-dir "${LIOTRACK_BUILD_DIR:-build}" --output-on-failure -j "$(nproc)" --timeout 900 "$@"
