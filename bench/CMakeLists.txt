@@ -6,10 +6,11 @@ foreach(src ${bench_srcs})
   # <module>_bench.cpp links liotrack::<module> (plus io and sim, which provide the data), so
   # one module's build problem does not block the other benchmarks.
   string(REGEX REPLACE "_bench$" "" module ${name})
-  add_executable(${name} ${src})
-  if(TARGET liotrack_${module})
-    target_link_libraries(${name} PRIVATE liotrack::${module})
+  if(NOT TARGET liotrack_${module})
+    continue()  # an optional module (rosbag, pcl) that is not built here
   endif()
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE liotrack::${module})
   target_link_libraries(${name} PRIVATE liotrack::io liotrack::sim benchmark::benchmark)
   liotrack_warnings(${name})
 endforeach()
