@@ -1,0 +1,149 @@
+#include "liotrack/tracking/tracker_config.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace liotrack {
+
+namespace {
+
+void check(bool ok, const std::string& field, const char* what) {
+  if (!ok) throw ConfigError(field, what);
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+// Re-throws a nested config's error with the path of the field ("car.eskf.sigma_velocity").
+template <class F>
+void nested(const std::string& prefix, F&& validate) {
+  try {
+    validate();
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    const std::string head = e.field() + ": ";
+    throw ConfigError(prefix + e.field(), what.rfind(head, 0) == 0 ? what.substr(head.size()) : what);
+  }
+}
+
+}  // namespace
+
+void ClassTrackingConfig::validate(const char* prefix) const {
+  const std::string p = *prefix ? std::string(prefix) + "." : std::string();
+  check(min_hits >= 1, p + "min_hits", "must be >= 1");
+  check(max_age >= 1, p + "max_age", "must be >= 1");
+  check(tentative_max_age >= 1, p + "tentative_max_age", "must be >= 1");
+  check(finite_positive(max_center_distance), p + "max_center_distance", "must be finite and > 0");
+  check(finite_positive(ndd_gate), p + "ndd_gate", "must be finite and > 0");
+  check(finite_positive(mahalanobis_gate), p + "mahalanobis_gate", "must be finite and > 0");
+  check(std::isfinite(fast_speed_enter) && fast_speed_enter >= 0.0, p + "fast_speed_enter",
+        "must be finite and >= 0");
+  check(std::isfinite(fast_speed_exit) && fast_speed_exit >= 0.0 && fast_speed_exit <= fast_speed_enter,
+        p + "fast_speed_exit", "must be in [0, fast_speed_enter]");
+  check(std::isfinite(heading_flip_speed) && heading_flip_speed >= 0.0, p + "heading_flip_speed",
+        "must be finite and >= 0");
+  check(heading_flip_frames >= 1, p + "heading_flip_frames", "must be >= 1");
+  check(finite_positive(size_obs_sigma), p + "size_obs_sigma", "must be finite and > 0");
+  check(std::isfinite(size_process_sigma) && size_process_sigma >= 0.0, p + "size_process_sigma",
+        "must be finite and >= 0");
+  check(std::isfinite(giou_gate) && giou_gate >= -1.0 && giou_gate <= 1.0, p + "giou_gate",
+        "must be in [-1, 1]");
+  check(finite_positive(distance_gate), p + "distance_gate", "must be finite and > 0");
+  nested(p + "eskf.", [&] { eskf.validate(); });
+}
+
+ClassTrackingConfig default_car_config() { return {}; }
+
+ClassTrackingConfig default_pedestrian_config() {
+  ClassTrackingConfig c;
+  c.max_center_distance = 2.5;
+  c.heading_flip_speed = 1.0;
+  c.size_obs_sigma = 0.15;
+  c.eskf.sigma_velocity = Vec3(0.3, 0.3, 0.1);
+  c.eskf.sigma_acceleration = Vec3(1.5, 1.5, 0.3);
+  c.eskf.initial_sigma_velocity = Vec3(2.5, 2.5, 0.3);
+  c.eskf.obs_sigma_position = Vec3(0.2, 0.2, 0.2);
+  c.eskf.obs_sigma_rotation = Vec3(0.03, 0.03, 0.3);
+  return c;
+}
+
+ClassTrackingConfig default_cyclist_config() {
+  ClassTrackingConfig c;
+  c.max_center_distance = 4.0;
+  c.size_obs_sigma = 0.2;
+  c.eskf.sigma_acceleration = Vec3(2.5, 0.7, 0.3);
+  c.eskf.initial_sigma_velocity = Vec3(8.0, 2.0, 0.5);
+  c.eskf.obs_sigma_position = Vec3(0.25, 0.25, 0.2);
+  c.eskf.obs_sigma_rotation = Vec3(0.03, 0.03, 0.2);
+  return c;
+}
+
+void TrackerConfig::validate() const {
+  check(finite_positive(frame_period), "frame_period", "must be finite and > 0");
+  check(std::isfinite(high_score), "high_score", "must be finite");
+  check(std::isfinite(low_score) && low_score <= high_score, "low_score",
+        "must be finite and <= high_score");
+  check(max_corridor_length >= 0, "max_corridor_length", "must be >= 0");
+  nested("ndd.", [&] { ndd.validate(); });
+  nested("ab3dmot.", [&] { ab3dmot.validate(); });
+  car.validate("car");
+  pedestrian.validate("pedestrian");
+  cyclist.validate("cyclist");
+  other.validate("other");
+}
+
+const ClassTrackingConfig* TrackerConfig::for_class(ObjectClass cls) const {
+  switch (cls) {
+    case ObjectClass::Car:
+    case ObjectClass::Van:
+    case ObjectClass::Truck:
+    case ObjectClass::Tram:
+      return &car;
+    case ObjectClass::Pedestrian:
+    case ObjectClass::PersonSitting:
+      return &pedestrian;
+    case ObjectClass::Cyclist:
+      return &cyclist;
+    case ObjectClass::Misc:
+    case ObjectClass::Boat:
+    case ObjectClass::Buoy:
+      return &other;
+    case ObjectClass::Unknown:
+    case ObjectClass::DontCare:
+      return nullptr;
+  }
+  return nullptr;
+}
+
+TrackerConfig TrackerConfig::preset(TrackerMethod method) {
+  TrackerConfig c;
+  c.method = method;
+  if (method != TrackerMethod::Ab3dmot) return c;
+  // AB3DMOT, KITTI with PointRCNN detections (its get_param()): every detection is used, tracks
+  // are reported while they coast (time_since_update < max_age) and in the first min_hits
+  // frames; tentative tracks coast like confirmed ones.
+  c.high_score = -1e9;
+  c.low_score = -1e9;
+  c.second_stage = false;
+  c.confirmed_first = false;
+  c.report_lost = true;
+  c.report_warmup = true;
+  const auto baseline = [](ClassTrackingConfig k, AssignmentMethod a, BaselineMetric m,
+                           double gate, int min_hits, int max_age) {
+    k.assignment = a;
+    k.baseline_metric = m;
+    if (m == BaselineMetric::Giou3d) k.giou_gate = gate;
+    if (m == BaselineMetric::Distance3d) k.distance_gate = gate;
+    k.min_hits = min_hits;
+    k.max_age = max_age;
+    k.tentative_max_age = max_age;
+    k.max_center_distance = 20.0;  // never binding before the GIoU / distance gate
+    return k;
+  };
+  c.car = baseline(c.car, AssignmentMethod::Optimal, BaselineMetric::Giou3d, -0.2, 3, 2);
+  c.pedestrian = baseline(c.pedestrian, AssignmentMethod::Greedy, BaselineMetric::Giou3d, -0.4, 1, 4);
+  c.cyclist = baseline(c.cyclist, AssignmentMethod::Optimal, BaselineMetric::Distance3d, 2.0, 3, 4);
+  c.other = c.car;
+  return c;
+}
+
+}  // namespace liotrack
