@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "liotrack/io/object.hpp"
-#include "liotrack/tracking/assignment.hpp"
+#include "liotrack/core/assignment.hpp"
 
 namespace liotrack::testing {
 

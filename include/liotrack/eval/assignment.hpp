@@ -1,5 +1,6 @@
 #pragma once
-// Optimal one-to-one assignment (the Hungarian / Kuhn-Munkres method) for a rectangular matrix,
+// Optimal one-to-one assignment for a rectangular matrix (the core solver of
+// liotrack/core/assignment.hpp with every pair allowed),
 // the matching step of every MOT metric: the KITTI devkit (munkres), TrackEval and AB3DMOT
 // (scipy.optimize.linear_sum_assignment) all solve this problem.
 //

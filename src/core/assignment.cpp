@@ -1,4 +1,4 @@
-#include "liotrack/tracking/assignment.hpp"
+#include "liotrack/core/assignment.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "liotrack/tracking/assignment.hpp"
+#include "liotrack/core/assignment.hpp"
 #include "testing/testing.hpp"
 
 namespace liotrack {
