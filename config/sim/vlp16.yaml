@@ -1,0 +1,14 @@
+# liotrack sensor preset: vlp16 (docs/simulator.md lists the sources)
+# Merged over a scenario preset; keys are the fields() names of LidarConfig.
+lidar:
+  model: "vlp16"                            # sensor name
+  beams: 16                                 # number of lasers
+  elevations: [-15.0, -13.0, -11.0, -9.0, -7.0, -5.0, -3.0, -1.0, 1.0, 3.0, 5.0, 7.0, 9.0, 11.0, 13.0, 15.0]  # deg, elevation of each laser (empty: HDL-64E table)
+  azimuth_steps: 1800                       # columns per revolution
+  max_range: 100.0                          # m, range limit at reference reflectivity
+  min_range: 0.5                            # m, closer returns are dropped
+  range_noise: 0.03                         # m, 1-sigma range noise
+  dropout: 0.01                             # probability of a lost return
+  reference_reflectivity: 0.8               # reflectance seen up to max_range
+  intensity_noise: 0.03                     # 1-sigma intensity noise
+  water_return_probability: 0.003           # probability of a return from water
