@@ -15,7 +15,7 @@
 #include "liotrack/io/kitti_calib.hpp"
 #include "liotrack/io/kitti_detections.hpp"
 #include "liotrack/io/kitti_oxts.hpp"
-#include "liotrack/tracking/assignment.hpp"
+#include "liotrack/core/assignment.hpp"
 #include "liotrack/tracking/tracker.hpp"
 
 namespace liotrack {

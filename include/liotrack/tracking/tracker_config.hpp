@@ -7,7 +7,7 @@
 #include "liotrack/geometry/box_gaussian.hpp"
 #include "liotrack/io/object.hpp"
 #include "liotrack/tracking/ab3dmot_filter.hpp"
-#include "liotrack/tracking/assignment.hpp"
+#include "liotrack/core/assignment.hpp"
 #include "liotrack/tracking/object_eskf.hpp"
 
 namespace liotrack {
