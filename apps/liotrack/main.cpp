@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "liotrack " LIOTRACK_VERSION " (" LIOTRACK_GIT_DESCRIBE ")");
   app.require_subcommand(1);
   app.fallthrough(false);
+  cli::register_sim(app);
   cli::register_eval(app);
   cli::register_config(app);
 

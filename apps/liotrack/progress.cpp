@@ -14,6 +14,8 @@ Progress::Progress(std::string label, std::size_t total, bool force)
 Progress::~Progress() { finish(); }
 
 void Progress::update(std::size_t done) {
+  std::lock_guard lock(mutex_);
+  if (done < done_) return;  // a late report from another thread
   done_ = done;
   if (!enabled_) return;
   const double t = clock_.elapsed();
@@ -29,6 +31,7 @@ void Progress::update(std::size_t done) {
 }
 
 void Progress::finish() {
+  std::lock_guard lock(mutex_);
   if (finished_) return;
   finished_ = true;
   if (enabled_ && tty_ && last_draw_ >= 0.0) std::fprintf(stderr, "\n");

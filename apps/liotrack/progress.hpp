@@ -3,6 +3,7 @@
 // a terminal (or when forced by --verbose); silent in pipes otherwise.
 
 #include <cstddef>
+#include <mutex>
 #include <string>
 
 #include "liotrack/core/stopwatch.hpp"
@@ -15,7 +16,7 @@ class Progress {
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
-  /// Reports `done` items finished; redraws at most 10 times a second.
+  /// Reports `done` items finished; redraws at most 10 times a second. Thread-safe.
   void update(std::size_t done);
   /// Ends the line (called by the destructor).
   void finish();
@@ -29,6 +30,7 @@ class Progress {
   Stopwatch clock_;
   double last_draw_ = -1.0;
   std::size_t done_ = 0;
+  std::mutex mutex_;
 };
 
 }  // namespace liotrack::cli

@@ -1,5 +1,7 @@
 #include "liotrack/sim/sequence_writer.hpp"
 
+#include <atomic>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -87,7 +89,8 @@ struct GroundTruth {
 };
 
 WriteSummary write_all(const GroundTruth& gt, std::size_t n, const std::function<Frame(std::size_t)>& render,
-                       const fs::path& dir, const WarningSink& warnings) {
+                       const fs::path& dir, const WarningSink& warnings, const ProgressSink& progress) {
+  std::atomic<std::size_t> done{0};
   Stopwatch clock;
   fs::create_directories(dir / "velodyne");
   fs::create_directories(dir / "gt");
@@ -111,6 +114,7 @@ WriteSummary write_all(const GroundTruth& gt, std::size_t n, const std::function
           preview = std::move(f);
           preview.objects_gt = objects[i];
         }
+        report_progress(progress, ++done, n);
       }
     });
   });
@@ -204,15 +208,16 @@ std::vector<std::pair<std::string, std::string>> config_echo(const ScenarioConfi
   return out;
 }
 
-WriteSummary write_sequence(const Simulator& sim, const fs::path& dir, const WarningSink& warnings) {
+WriteSummary write_sequence(const Simulator& sim, const fs::path& dir, const WarningSink& warnings,
+                            const ProgressSink& progress) {
   const GroundTruth gt{sim.config(), sim.info(), sim.calibration(), sim.gt_lidar_trajectory(),
                        sim.gt_imu_trajectory(), sim.imu(), sim.imu_bias(), sim.gnss()};
-  return write_all(gt, sim.num_frames(), [&](std::size_t i) { return sim.frame(i); }, dir, warnings);
+  return write_all(gt, sim.num_frames(), [&](std::size_t i) { return sim.frame(i); }, dir, warnings, progress);
 }
 
 WriteSummary write_sequence(const SimulatedSequence& seq, const fs::path& dir, const WarningSink& warnings) {
   const GroundTruth gt{seq.config, seq.info, seq.calibration, seq.gt_lidar, seq.gt_imu, seq.imu, seq.imu_bias, seq.gnss};
-  return write_all(gt, seq.frames.size(), [&](std::size_t i) { return seq.frames[i]; }, dir, warnings);
+  return write_all(gt, seq.frames.size(), [&](std::size_t i) { return seq.frames[i]; }, dir, warnings, {});
 }
 
 }  // namespace liotrack

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "liotrack/core/progress.hpp"
 #include "liotrack/core/warnings.hpp"
 #include "liotrack/sim/simulator.hpp"
 
@@ -21,9 +22,10 @@ struct WriteSummary {
 
 /// Renders every frame of the simulator (in parallel with config.threads threads) and writes
 /// it as soon as it is rendered (memory stays small). `dir` is created; existing files in it
-/// are overwritten. Throws std::runtime_error naming a file that cannot be written.
+/// are overwritten. Throws std::runtime_error naming a file that cannot be written. `progress`
+/// is told of every finished frame (from the rendering threads).
 WriteSummary write_sequence(const Simulator& simulator, const std::filesystem::path& dir,
-                            const WarningSink& warnings = {});
+                            const WarningSink& warnings = {}, const ProgressSink& progress = {});
 
 /// Writes an already rendered sequence.
 WriteSummary write_sequence(const SimulatedSequence& sequence, const std::filesystem::path& dir,
