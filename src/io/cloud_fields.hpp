@@ -52,6 +52,27 @@ void append_le(std::string& out, T v) {
   out.append(b, sizeof(T));
 }
 
+/// Appends point i as one little-endian binary record: x y z (float32, or float64 with
+/// double_xyz), then intensity, time, ring, label, semantic when present (the field order of
+/// both the PCD and the PLY writer).
+inline void append_point_record(std::string& out, const PointCloud& cloud, std::size_t i, bool double_xyz) {
+  const Vec3& q = cloud.points[i];
+  if (double_xyz) {
+    append_le(out, q.x());
+    append_le(out, q.y());
+    append_le(out, q.z());
+  } else {
+    append_le(out, static_cast<float>(q.x()));
+    append_le(out, static_cast<float>(q.y()));
+    append_le(out, static_cast<float>(q.z()));
+  }
+  if (cloud.has_intensity()) append_le(out, cloud.intensity[i]);
+  if (cloud.has_time()) append_le(out, cloud.time[i]);
+  if (cloud.has_ring()) append_le(out, cloud.ring[i]);
+  if (cloud.has_label()) append_le(out, cloud.label[i]);
+  if (cloud.has_semantic()) append_le(out, static_cast<std::uint8_t>(cloud.semantic[i]));
+}
+
 /// PointCloud fields by their file name.
 enum class CloudField { X, Y, Z, Intensity, Time, Ring, Label, Semantic, Other };
 

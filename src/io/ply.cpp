@@ -54,23 +54,7 @@ void write_ply(const std::filesystem::path& path, const PointCloud& cloud, const
   if (cloud.has_label()) out += "property int label\n";
   if (cloud.has_semantic()) out += "property uchar semantic\n";
   out += "end_header\n";
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Vec3& q = cloud.points[i];
-    if (options.double_xyz) {
-      io_detail::append_le(out, q.x());
-      io_detail::append_le(out, q.y());
-      io_detail::append_le(out, q.z());
-    } else {
-      io_detail::append_le(out, static_cast<float>(q.x()));
-      io_detail::append_le(out, static_cast<float>(q.y()));
-      io_detail::append_le(out, static_cast<float>(q.z()));
-    }
-    if (cloud.has_intensity()) io_detail::append_le(out, cloud.intensity[i]);
-    if (cloud.has_time()) io_detail::append_le(out, cloud.time[i]);
-    if (cloud.has_ring()) io_detail::append_le(out, cloud.ring[i]);
-    if (cloud.has_label()) io_detail::append_le(out, cloud.label[i]);
-    if (cloud.has_semantic()) io_detail::append_le(out, static_cast<std::uint8_t>(cloud.semantic[i]));
-  }
+  for (std::size_t i = 0; i < cloud.size(); ++i) io_detail::append_point_record(out, cloud, i, options.double_xyz);
   io_detail::write_file(path, out);
 }
 

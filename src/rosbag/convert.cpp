@@ -9,20 +9,6 @@
 
 namespace liotrack {
 
-namespace {
-
-// One transform (built field by field: GCC 12 warns about brace-initialised strings here).
-ros::Transform make_transform(std::int64_t stamp_ns, const std::string& parent, const std::string& child,
-                              const SE3& T_parent_child) {
-  ros::Transform t;
-  t.header.stamp_ns = stamp_ns;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.T_parent_child = T_parent_child;
-  return t;
-}
-
-}  // namespace
 
 void ConvertConfig::validate() const {
   for (const auto& [field, value] :
@@ -69,7 +55,7 @@ ConvertStats convert_to_bag(const Dataset& dataset, const std::filesystem::path&
     const std::int64_t stamp = check(ns_of(f.stamp), "a frame");
     if (!tf_written) {
       const std::vector<ros::Transform> tf = {
-          make_transform(stamp, config.lidar_frame, config.imu_frame, dataset.calibration().T_lidar_imu)};
+          ros::make_transform(stamp, config.lidar_frame, config.imu_frame, dataset.calibration().T_lidar_imu)};
       bag.write(c_tf, stamp, ros::encode(tf));
       tf_written = true;
     }

@@ -336,5 +336,15 @@ std::vector<Transform> decode_tf_message(std::span<const std::uint8_t> message) 
   });
 }
 
+Transform make_transform(std::int64_t stamp_ns, const std::string& parent, const std::string& child,
+                         const SE3& T_parent_child) {
+  Transform t;
+  t.header.stamp_ns = stamp_ns;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  t.T_parent_child = T_parent_child;
+  return t;
+}
+
 }  // namespace ros
 }  // namespace liotrack

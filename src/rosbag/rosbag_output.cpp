@@ -29,17 +29,6 @@ void RosbagOutputConfig::validate() const {
 
 namespace {
 
-// One transform (built field by field: GCC 12 warns about brace-initialised strings here).
-ros::Transform make_transform(std::int64_t stamp_ns, const std::string& parent, const std::string& child,
-                              const SE3& T_parent_child) {
-  ros::Transform t;
-  t.header.stamp_ns = stamp_ns;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  t.T_parent_child = T_parent_child;
-  return t;
-}
-
 // A colour per track id (golden-angle hue), so that a track keeps its colour across frames.
 std::array<float, 4> track_colour(int id) {
   const double h = std::fmod(std::abs(id) * 137.508, 360.0) / 60.0;
@@ -87,8 +76,8 @@ struct RosbagOutput::Impl {
     static_written = true;
     const std::int64_t ns = to_ros_ns(t);
     const std::vector<ros::Transform> tfs = {
-        make_transform(ns, config.world_frame, config.odom_frame, T_world_odom),
-        make_transform(ns, config.base_frame, config.lidar_frame, T_base_lidar),
+        ros::make_transform(ns, config.world_frame, config.odom_frame, T_world_odom),
+        ros::make_transform(ns, config.base_frame, config.lidar_frame, T_base_lidar),
     };
     bag.write(c_tf_static, ns, ros::encode(tfs));
   }
@@ -130,7 +119,7 @@ void RosbagOutput::write_pose(double t, const SE3& T_odom_lidar, const std::opti
     odom.linear = T_odom_base.so3().inverse() * *velocity_odom;
   }
   m.bag.write(m.c_odom, ns, ros::encode(odom));
-  const std::vector<ros::Transform> tf = {make_transform(ns, m.config.odom_frame, m.config.base_frame, T_odom_base)};
+  const std::vector<ros::Transform> tf = {ros::make_transform(ns, m.config.odom_frame, m.config.base_frame, T_odom_base)};
   m.bag.write(m.c_tf, ns, ros::encode(tf));
   m.path.emplace_back(ros::Header{0, ns, m.config.odom_frame}, T_odom_base);
   if (t - m.last_path_t >= m.config.path_period) m.write_path(t);

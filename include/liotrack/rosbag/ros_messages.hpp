@@ -92,6 +92,10 @@ struct Transform {
   SE3 T_parent_child;
 };
 
+/// A transform built field by field (GCC 12 warns about brace-initialised strings here).
+Transform make_transform(std::int64_t stamp_ns, const std::string& parent, const std::string& child,
+                         const SE3& T_parent_child);
+
 std::vector<std::uint8_t> encode(const Imu& m);
 std::vector<std::uint8_t> encode(const NavSatFix& m);
 std::vector<std::uint8_t> encode(const Odometry& m);
