@@ -7,6 +7,7 @@ namespace liotrack::cli {
 
 void register_config(CLI::App& app);
 void register_eval(CLI::App& app);
+void register_track(CLI::App& app);
 void register_sim(CLI::App& app);
 
 }  // namespace liotrack::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   cli::register_sim(app);
   cli::register_eval(app);
+  cli::register_track(app);
   cli::register_config(app);
 
   try {

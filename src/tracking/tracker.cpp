@@ -174,6 +174,7 @@ Track Tracker::start_track(const Prepared& det, double t) {
   tr.hits = 1;
   tr.t_birth = tr.t_update = tr.t_predict = t;
   tr.score = det.score;
+  tr.score_sum = det.score;
   if (is_ab3dmot(config_.method)) {
     tr.filter = Ab3dmotFilter(config_.ab3dmot, det.box);
   } else {
@@ -225,6 +226,7 @@ void Tracker::update_track(Track& tr, const Prepared& det, double t) {
   tr.misses = 0;
   tr.t_update = t;
   tr.score = det.score;
+  tr.score_sum += det.score;
   if (tr.hits >= p.min_hits) tr.status = TrackStatus::Confirmed;
   const Vec3 v = tr.velocity(config_.frame_period);
   if (tr.motion_class.update(v.norm(), p.fast_speed_enter, p.fast_speed_exit)) ++tr.moving_updates;
@@ -309,7 +311,7 @@ TrackerStep Tracker::update(double t, const std::vector<Object3D>& detections_li
                             std::string(to_string(d.cls)) + ") skipped: " + why);
         continue;
       }
-      if (d.score < config_.low_score) continue;  // below the lowest stage: not used
+      if (d.score < std::max(config_.low_score, params->low_score)) continue;  // below the lowest stage
       Prepared p;
       p.index = static_cast<int>(i);
       p.cls = d.cls;
@@ -330,7 +332,7 @@ TrackerStep Tracker::update(double t, const std::vector<Object3D>& detections_li
   std::vector<int> high;
   std::vector<int> low;
   for (int j = 0; j < static_cast<int>(dets.size()); ++j) {
-    (dets[j].score >= config_.high_score ? high : low).push_back(j);
+    (dets[j].score >= std::max(config_.high_score, dets[j].params->high_score) ? high : low).push_back(j);
   }
   std::vector<int> det_of_track(tracks_.size(), -1);
   std::vector<int> track_of_det(dets.size(), -1);
@@ -387,7 +389,7 @@ TrackerStep Tracker::update(double t, const std::vector<Object3D>& detections_li
     const bool current = tr.misses == 0 || config_.report_lost;
     const bool report = (tr.status != TrackStatus::Tentative && current) ||
                         (config_.report_warmup && frame_ < p.min_hits && current);
-    if (!report) continue;
+    if (!report || tr.score_sum < p.report_score * tr.hits) continue;
     Object3D o;
     o.frame = frame_;
     o.id = tr.id;

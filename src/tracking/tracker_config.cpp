@@ -48,6 +48,9 @@ void ClassTrackingConfig::validate(const char* prefix) const {
   check(std::isfinite(giou_gate) && giou_gate >= -1.0 && giou_gate <= 1.0, p + "giou_gate",
         "must be in [-1, 1]");
   check(finite_positive(distance_gate), p + "distance_gate", "must be finite and > 0");
+  check(std::isfinite(high_score), p + "high_score", "must be finite");
+  check(std::isfinite(low_score), p + "low_score", "must be finite");
+  check(std::isfinite(report_score), p + "report_score", "must be finite");
   nested(p + "eskf.", [&] { eskf.validate(); });
 }
 
@@ -142,6 +145,25 @@ TrackerConfig TrackerConfig::preset(TrackerMethod method) {
   c.car = baseline(c.car, AssignmentMethod::Optimal, BaselineMetric::Giou3d, -0.2, 3, 2);
   c.pedestrian = baseline(c.pedestrian, AssignmentMethod::Greedy, BaselineMetric::Giou3d, -0.4, 1, 4);
   c.cyclist = baseline(c.cyclist, AssignmentMethod::Optimal, BaselineMetric::Distance3d, 2.0, 3, 4);
+  c.other = c.car;
+  return c;
+}
+
+TrackerConfig TrackerConfig::kitti_pointrcnn(TrackerMethod method) {
+  TrackerConfig c = preset(method);
+  if (method == TrackerMethod::Ab3dmot) return c;  // AB3DMOT's own KITTI/PointRCNN values
+  // Tuned on KITTI tracking 0002 0004 0005 0011 0020 (PointRCNN, KITTI 2D rules), checked on
+  // 0000 0003 0007 0009 0017 (docs/benchmarks.md, "Tracking"). Cars: confirmed at the second
+  // hit, kept through 10 missed frames (re-found after occlusions), detections below 0 dropped,
+  // reported while the mean detection score is >= 2. Pedestrians: tracks start at score >= 2
+  // and are reported while their mean score is >= 2 (PointRCNN's pedestrian false positives
+  // score mostly below 2).
+  c.car.min_hits = 2;
+  c.car.max_age = 10;
+  c.car.low_score = 0.0;
+  c.car.report_score = 2.0;
+  c.pedestrian.high_score = 2.0;
+  c.pedestrian.report_score = 2.0;
   c.other = c.car;
   return c;
 }

@@ -340,8 +340,8 @@ TEST(Tracker, ConfigErrorsNameTheField) {
   FieldCounter counter;
   TrackerConfig all;
   all.fields(counter);
-  // 9 top-level fields, ndd 2, ab3dmot 5, four class groups of 16 plus their ESKF's 9.
-  EXPECT_EQ(counter.n, 9 + 2 + 5 + 4 * (16 + 9));
+  // 9 top-level fields, ndd 2, ab3dmot 5, four class groups of 19 plus their ESKF's 9.
+  EXPECT_EQ(counter.n, 9 + 2 + 5 + 4 * (19 + 9));
 }
 
 TEST(Tracker, ExternalVelocityHookReachesTheEskf) {

@@ -43,6 +43,7 @@ struct Track {
   double t_update = 0.0; ///< s, last update
   double t_predict = 0.0;///< s, time of the current state
   double score = 0.0;    ///< score of the last detection
+  double score_sum = 0.0;  ///< sum of the scores of its detections (mean: score_sum / hits)
   FastSlowState motion_class;  ///< fast/slow with hysteresis (slow: NDD, fast: pose difference)
   int backward_updates = 0;    ///< consecutive updates moving backwards (heading consistency)
 

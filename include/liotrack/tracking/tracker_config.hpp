@@ -54,6 +54,12 @@ struct ClassTrackingConfig {
   BaselineMetric baseline_metric = BaselineMetric::Giou3d;  ///< ab3dmot only
   double giou_gate = -0.2;           ///< ab3dmot: GIoU below which a pair is forbidden
   double distance_gate = 2.0;        ///< m, ab3dmot with dist_3d: centre distance gate
+  // Score thresholds of the class, each combined with the global one of TrackerConfig (the
+  // larger applies); -1e9 adds nothing.
+  double high_score = -1e9;    ///< detections scoring at least max(this, global) start tracks (stage 1)
+  double low_score = -1e9;     ///< detections scoring below max(this, global) are dropped
+  double report_score = -1e9;  ///< a track is reported only while the mean score of its detections
+                               ///< is at least this (an online form of AB3DMOT's track filter)
   EskfConfig eskf;                   ///< motion and observation noise of the class
 
   template <class V>
@@ -74,6 +80,9 @@ struct ClassTrackingConfig {
     v("baseline_metric", baseline_metric, "giou_3d|dist_3d (ab3dmot)", kBaselineMetricNames);
     v("giou_gate", giou_gate, "GIoU gate (ab3dmot)");
     v("distance_gate", distance_gate, "m, centre distance gate (ab3dmot dist_3d)");
+    v("high_score", high_score, "class score from which detections start tracks (max with the global)");
+    v("low_score", low_score, "class score below which detections are dropped (max with the global)");
+    v("report_score", report_score, "smallest mean detection score of a reported track");
     v("eskf", eskf, "ESKF noise");
   }
   /// Throws ConfigError naming the field, prefixed with `prefix` ("car" -> "car.max_age").
@@ -130,6 +139,12 @@ struct TrackerConfig {
   /// 1, 4; cyclist: Hungarian, distance <= 2 m, 3, 4), no score split, one joint assignment
   /// of all tracks, lost tracks reported.
   [[nodiscard]] static TrackerConfig preset(TrackerMethod method);
+
+  /// preset(method) with the lifecycle and score thresholds tuned on KITTI tracking with the
+  /// PointRCNN detections (car: min_hits 2, max_age 10, low_score 0, report_score 2;
+  /// pedestrian: high_score 2, report_score 2). ab3dmot keeps AB3DMOT's own values. The
+  /// default of `liotrack track`; the library defaults stay those of preset().
+  [[nodiscard]] static TrackerConfig kitti_pointrcnn(TrackerMethod method);
 };
 
 }  // namespace liotrack
