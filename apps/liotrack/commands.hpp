@@ -9,5 +9,6 @@ void register_config(CLI::App& app);
 void register_eval(CLI::App& app);
 void register_track(CLI::App& app);
 void register_sim(CLI::App& app);
+void register_run(CLI::App& app);
 
 }  // namespace liotrack::cli

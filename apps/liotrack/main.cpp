@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.fallthrough(false);
   cli::register_sim(app);
+  cli::register_run(app);
   cli::register_eval(app);
   cli::register_track(app);
   cli::register_config(app);

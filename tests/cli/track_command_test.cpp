@@ -19,6 +19,7 @@
 #include "liotrack/io/kitti_label.hpp"
 #include "liotrack/sim/sequence_writer.hpp"
 #include "liotrack/sim/simulator.hpp"
+#include "cli_testing.hpp"
 #include "testing/testing.hpp"
 #include "track_eval.hpp"
 #include "track_input.hpp"
@@ -28,33 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct ExeResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-ExeResult run_exe(const std::string& args, const fs::path& dir) {
-  const fs::path out = dir / "stdout.txt";
-  const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(LIOTRACK_EXE) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  ExeResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
-}
-
-// 3 s of the urban scene (30 frames) with a 2-beam LiDAR: the detections and ground truth do
-// not depend on the sweep.
 ScenarioConfig short_urban() {
   ScenarioConfig c = scenario_preset(SceneKind::Urban);
   c.duration = 3.0;

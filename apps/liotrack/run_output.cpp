@@ -1,0 +1,281 @@
+#include "run_output.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include "common.hpp"
+#include "config_binding.hpp"
+#include "liotrack/core/stopwatch.hpp"
+#include "liotrack/io/box_projection.hpp"
+#include "liotrack/io/pcd.hpp"
+#include "liotrack/io/trajectory_io.hpp"
+#include "liotrack/odometry/lio_odometry.hpp"
+#include "liotrack/report/process_stats.hpp"
+#include "liotrack/report/report_writer.hpp"
+#include "liotrack/tracking/tracker.hpp"
+#include "progress.hpp"
+#include "table.hpp"
+#include "track_output.hpp"
+
+namespace liotrack::cli {
+
+TrackerConfig classical_tracker_config() {
+  TrackerConfig c = TrackerConfig::preset(TrackerMethod::LioTrack);
+  c.high_score = 0.3;
+  return c;
+}
+
+namespace {
+
+void write_text_file(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string(), "cannot write the file");
+  out << text;
+}
+
+void write_timing_csv(const std::filesystem::path& path, const std::vector<std::vector<std::pair<std::string, double>>>& rows) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path.string(), "cannot write the file");
+  if (rows.empty()) return;
+  out << "frame";
+  for (const auto& [name, v] : rows.front()) out << ',' << name << "_ms";
+  out << '\n';
+  char buf[32];
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    out << i;
+    for (const auto& [name, v] : rows[i]) {
+      std::snprintf(buf, sizeof(buf), ",%.3f", 1e3 * v);
+      out << buf;
+    }
+    out << '\n';
+  }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(pos);
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+InputKind track_input_kind(const DatasetInfo& info) {
+  return info.has_point_labels ? InputKind::Simulator : InputKind::Kitti;
+}
+
+}  // namespace
+
+RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const RunOptions& opts,
+                       const WarningSink& warnings) {
+  namespace fs = std::filesystem;
+  fs::create_directories(opts.out);
+  const DatasetInfo& info = dataset.info();
+  const std::size_t n = dataset.size();
+  if (n == 0) throw InputError(info.name, "the data set has no frames");
+
+  bool use_dataset_detections = opts.detections == "dataset" || (opts.detections == "auto" && info.has_detections);
+  const bool use_classical = opts.detections == "classical";
+  if (opts.detections == "dataset" && !info.has_detections) {
+    throw ConfigError("--detections", "the data set has no 3D detections (use classical or none)");
+  }
+  const bool tracking = use_dataset_detections || use_classical;
+
+  LioOdometry odometry(config.odometry, dataset.calibration(), warnings);
+  std::optional<Tracker> tracker;
+  if (tracking) tracker.emplace(config.tracking, warnings);
+  std::optional<ClassicalDetector> detector;
+  if (use_classical) detector.emplace(config.detector);
+
+  RunOutcome out;
+  TrackInput track_input;
+  track_input.name = opts.name;
+  track_input.kind = track_input_kind(info);
+  track_input.camera = dataset.calibration().camera;
+  track_input.poses_source = "odometry";
+  TrackRun track_run;
+  track_run.world_frame = true;
+  Trajectory gt;
+  std::optional<SE3> T_est_gt;  // moves ground-truth poses into the estimate's world
+  std::vector<std::vector<std::pair<std::string, double>>> timing_rows;
+  report::TimingLog timing;
+  std::vector<double> sweep_seconds;
+  std::size_t lio_sweeps = 0;
+
+  Progress progress("run " + opts.name, n, opts.verbose);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Frame frame = dataset.frame(i);
+    Stopwatch clock;
+    const OdometryStep step = odometry.process(frame);
+    lio_sweeps += step.lio ? 1 : 0;
+    std::vector<std::pair<std::string, double>> row{
+        {"preprocess", step.timing.preprocess}, {"deskew", step.timing.deskew},
+        {"downsample", step.timing.downsample}, {"registration", step.timing.registration},
+        {"optimization", step.timing.optimization}, {"map_update", step.timing.map_update}};
+    if (tracking) {
+      Stopwatch det_clock;
+      std::vector<Object3D> dets;
+      if (detector) {
+        dets = detector->detect(frame.cloud, step.T_world_lidar).objects;
+      } else {
+        dets = frame.detections;
+      }
+      const double det_s = detector ? det_clock.lap() : 0.0;
+      const TrackerStep ts = tracker->update(frame.stamp, dets, step.T_world_lidar);
+      const double trk_s = det_clock.lap();
+      row.emplace_back("detection", det_s);
+      row.emplace_back("tracking", trk_s);
+      std::vector<Object3D> lidar = ts.objects_lidar;
+      std::vector<Object3D> world = ts.objects;
+      for (auto* v : {&lidar, &world})
+        for (auto& obj : *v) obj.frame = static_cast<int>(i);
+      if (track_input.camera) {
+        for (auto& obj : lidar) obj.image_box = project_box(obj.box, *track_input.camera);
+      }
+      track_run.tracks_lidar.push_back(std::move(lidar));
+      track_run.tracks_world.push_back(world);
+      track_run.frame_seconds.push_back(det_s + trk_s);
+      track_input.detections.push_back(dets);
+      track_input.gt.push_back(frame.objects_gt);
+    }
+    const double total = clock.elapsed();
+    row.emplace_back("total", total);
+    sweep_seconds.push_back(total);
+    for (const auto& [name, v] : row) timing.add(i, name, v);
+    timing_rows.push_back(std::move(row));
+    track_input.stamps.push_back(frame.stamp);
+    track_input.T_world_lidar.emplace_back(step.T_world_lidar);
+    if (frame.T_world_lidar_gt) {
+      if (!T_est_gt) T_est_gt = step.T_world_lidar * frame.T_world_lidar_gt->inverse();
+      if (gt.empty() || frame.stamp > gt.poses().back().t) gt.push_back(frame.stamp, *T_est_gt * *frame.T_world_lidar_gt);
+    }
+    progress.update(i + 1);
+  }
+  progress.finish();
+  out.estimate = odometry.trajectory();
+
+  // Files.
+  write_tum(opts.out / "trajectory.tum", out.estimate);
+  write_kitti_poses(opts.out / "trajectory_kitti.txt", out.estimate);
+  {
+    std::vector<double> times;
+    for (const auto& p : out.estimate) times.push_back(p.t);
+    write_times(opts.out / "times.txt", times);
+  }
+  write_timing_csv(opts.out / "timing.csv", timing_rows);
+  const PointCloud map = odometry.map_cloud();
+  write_pcd(opts.out / "map.pcd", map);
+
+  FlatMetrics& m = out.metrics;
+  m.push_back({"frames", static_cast<double>(n)});
+  m.push_back({"lio_fraction", static_cast<double>(lio_sweeps) / static_cast<double>(n)});
+  out.median_sweep_ms = 1e3 * median(sweep_seconds);
+  m.push_back({"time.sweep_ms.median", out.median_sweep_ms});
+  m.push_back({"time.sweep_ms.p95", 1e3 * quantile(sweep_seconds, 0.95)});
+  m.push_back({"path_length_m", out.estimate.path_length()});
+
+  std::string summary;
+  char line[256];
+  std::snprintf(line, sizeof(line), "%s: %zu sweeps, %s, path %.1f m, %.1f ms median per sweep (p95 %.1f ms)\n",
+                opts.name.c_str(), n, lio_sweeps > n / 2 ? "LiDAR-inertial" : "LiDAR-only", out.estimate.path_length(),
+                out.median_sweep_ms, 1e3 * quantile(sweep_seconds, 0.95));
+  summary += line;
+
+  report::RunReport rep;
+  rep.title = opts.title.empty() ? "liotrack run " + opts.name : opts.title;
+  rep.command_line = command_line();
+  rep.config_yaml = dump_yaml(config);
+  rep.version = LIOTRACK_VERSION " (" LIOTRACK_GIT_DESCRIBE ")";
+  rep.trajectory.estimate = out.estimate;
+  rep.map.before = map;
+  rep.timing = timing;
+
+  if (gt.size() >= 2) {
+    out.ground_truth = gt;
+    ApeConfig ape_cfg;
+    ape_cfg.alignment = Alignment::SE3;
+    out.ape = evaluate_ape(gt, out.estimate, ape_cfg);
+    RpeConfig rpe_cfg;
+    out.rpe = evaluate_rpe(gt, out.estimate, rpe_cfg);
+    const KittiOdometryResult kitti = evaluate_kitti_odometry(gt, out.estimate, config.kitti_odometry);
+    const EndDriftResult drift = evaluate_end_drift(gt, out.estimate);
+    flatten(*out.ape, "ape", m);
+    flatten(*out.rpe, "rpe", m);
+    flatten(kitti, "kitti", m);
+    flatten(drift, "end_drift", m);
+    rep.trajectory.ground_truth = gt;
+    rep.trajectory.ape = out.ape;
+    rep.trajectory.rpe = out.rpe;
+    if (kitti.has_segments()) rep.trajectory.kitti = kitti;
+    std::snprintf(line, sizeof(line),
+                  "  trajectory: APE %.3f m RMSE (SE(3)-aligned), RPE %.4f m / %.4f deg per frame, "
+                  "KITTI error %s %%, end drift %.2f %%\n",
+                  out.ape->translation.rmse, out.rpe->translation.rmse, out.rpe->rotation.rmse,
+                  kitti.has_segments() ? fmt_num(kitti.translation_percent, 3).c_str() : "-", drift.percent);
+    summary += line;
+  }
+
+  if (tracking) {
+    out.tracks_world = track_run.tracks_world;
+    const fs::path tdir = opts.out / "tracks";
+    fs::create_directories(tdir);
+    if (track_input.camera) write_tracks_kitti(tdir / (opts.name + ".txt"), track_run, *track_input.camera);
+    write_tracks_csv(tdir / (opts.name + ".csv"), track_input, track_run);
+    write_index_map(tdir / "index_map", track_input, track_run, 1000, 800);
+    bool has_gt = false;
+    for (const auto& g : track_input.gt) has_gt = has_gt || !g.empty();
+    if (!has_gt) track_input.gt.clear();
+    const SequenceMetrics sm = evaluate_run(track_input, track_run, config.tracking_eval, warnings);
+    out.mot = sm;
+    flatten(sm.reference_free, "reference_free", m);
+    rep.tracking.tracks = track_run.tracks_world;
+    rep.tracking.frame_times = track_input.stamps;
+    report::MetricsTable rf{"Reference-free tracking metrics (seed 000, Table III)", {}, {}};
+    FlatMetrics rfm;
+    flatten(sm.reference_free, "", rfm);
+    rf.rows.push_back({"liotrack", rfm});
+    rep.tracking.tables.push_back(rf);
+    if (sm.mot) {
+      flatten(*sm.mot, "mot", m);
+      FlatMetrics mm;
+      flatten(*sm.mot, "", mm);
+      rep.tracking.tables.push_back({"MOT metrics against the labels", {{"liotrack", mm}}, {}});
+      for (const auto& c : summarize(*sm.mot)) {
+        if (c.gt_objects == 0) continue;
+        std::snprintf(line, sizeof(line), "  tracking %-10s HOTA %5.1f  MOTA %6.1f  IDSW %3zu  IDF1 %5.1f  sAMOTA %5.1f\n",
+                      c.cls.c_str(), 100 * c.hota, 100 * c.mota, c.id_switches, 100 * c.idf1, 100 * c.samota);
+        summary += line;
+      }
+    } else {
+      std::size_t ids = 0;
+      for (const auto& f : track_run.tracks_world)
+        for (const auto& o : f) ids = std::max<std::size_t>(ids, static_cast<std::size_t>(o.id + 1));
+      std::snprintf(line, sizeof(line), "  tracking: %zu track ids (no labels to evaluate against)\n", ids);
+      summary += line;
+    }
+  }
+
+  if (const auto peak = report::peak_memory_bytes()) {
+    rep.peak_memory_bytes = *peak;
+    m.push_back({"peak_memory_mb", static_cast<double>(*peak) / (1024.0 * 1024.0)});
+  }
+  write_text_file(opts.out / "metrics.json", to_json(m));
+  if (opts.report) {
+    report::write_report(rep, opts.out / "report", {}, warnings);
+    summary += "  report: " + (opts.out / "report" / "index.html").string() + "\n";
+  }
+  out.summary = summary;
+  return out;
+}
+
+}  // namespace liotrack::cli

@@ -1,0 +1,76 @@
+// `liotrack run` end to end: the files it writes and the numbers in metrics.json against the
+// ground truth of a simulated scene and of KITTI 0000.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_testing.hpp"
+#include "liotrack/io/pcd.hpp"
+#include "liotrack/io/trajectory_io.hpp"
+#include "testing/testing.hpp"
+
+namespace liotrack::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(slurp(p)); }
+
+TEST(RunCommand, SimulatedUrbanWritesEveryOutputAndTracksTheGroundTruth) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  const fs::path out = dir / "run";
+  const ExeResult r = run_exe("run --sim-scene urban --frames 40 --out " + out.string() + " -q", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"trajectory.tum", "trajectory_kitti.txt", "times.txt", "timing.csv", "map.pcd", "metrics.json",
+                        "tracks/urban.csv", "tracks/index_map.png", "report/index.html", "report/summary.json"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const Trajectory est = read_tum(out / "trajectory.tum");
+  EXPECT_EQ(est.size(), 40u);
+  const auto m = read_json(out / "metrics.json");
+  EXPECT_EQ(m["frames"].get<double>(), 40.0);
+  // 4 s of simulated urban driving: measured APE 0.009 m, RPE 0.009 m/frame; the bounds are
+  // ~5x that, so that the test catches a broken pipeline, not noise.
+  EXPECT_LT(m["ape.translation_m.rmse"].get<double>(), 0.05);
+  EXPECT_LT(m["rpe.translation_m.rmse"].get<double>(), 0.04);
+  EXPECT_GT(m["path_length_m"].get<double>(), 20.0);
+  EXPECT_GT(read_pcd(out / "map.pcd").size(), 1000u);
+  // A summary line per class with labelled objects in these frames (pedestrians here).
+  EXPECT_NE(r.out.find("  tracking "), std::string::npos) << r.out;
+}
+
+TEST(RunCommand, KittiLidarOnlyOn30Sweeps) {
+  LIOTRACK_REQUIRE_KITTI(kitti);
+  const fs::path dir = liotrack::testing::temp_dir();
+  const fs::path out = dir / "run";
+  const ExeResult r = run_exe("run --kitti " + kitti.string() + " --sequence 0000 --frames 30 --detections none "
+                              "--set odometry.mode=lidar_only --no-report --out " + out.string() + " -q", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = read_json(out / "metrics.json");
+  EXPECT_DOUBLE_EQ(m["lio_fraction"].get<double>(), 0.0);
+  // Against the OXTS poses (their own frame-to-frame error is ~0.03 m, docs/odometry.md):
+  // measured 0.036 m / 0.09 deg over these sweeps.
+  EXPECT_LT(m["rpe.translation_m.rmse"].get<double>(), 0.045);
+  EXPECT_LT(m["rpe.rotation_deg.rmse"].get<double>(), 0.12);
+  EXPECT_FALSE(fs::exists(out / "tracks"));
+  EXPECT_FALSE(fs::exists(out / "report"));
+}
+
+TEST(RunCommand, BadInputsAreOneLineErrors) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  ExeResult r = run_exe("run --out " + (dir / "x").string(), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("give exactly one input"), std::string::npos) << r.err;
+  r = run_exe("run --sim-scene urban --frames 2 --set odometry.bogus=1 --out " + (dir / "x").string(), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("odometry.bogus"), std::string::npos) << r.err;
+  const fs::path empty = dir / "empty_sim";
+  fs::create_directories(empty);
+  r = run_exe("run --sim " + empty.string() + " --out " + (dir / "x").string(), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("meta.json"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+}  // namespace
+}  // namespace liotrack::cli
