@@ -70,8 +70,8 @@ camera:                                      # camera and 2D detector
   enabled: true                             # simulate the camera detector
   width: 1032                               # px
   height: 778                               # px
-  fx: 900.0                                 # px, focal length x
-  fy: 900.0                                 # px, focal length y
+  fx: 600.0                                 # px, focal length x (2.8 mm lens, 4.65 um pixels: 81 x 66 deg)
+  fy: 600.0                                 # px, focal length y
   cx: 516.0                                 # px, principal point x
   cy: 389.0                                 # px, principal point y
   position: [0.1, 0.0, -0.1]                # m, optical centre in the LiDAR frame

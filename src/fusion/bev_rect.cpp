@@ -126,20 +126,67 @@ CompletedRect complete_rect(const BevRect& visible, const Vec2& sensor_xy, const
   // whole through the faces parallel to it when they face the sensor (normal n, |s . n| >=
   // sin full_angle): then nothing is hidden whatever the reference says; at grazing angles
   // (<= grazing_angle) the extent is hidden; in between the shift is scaled linearly in |s . n|.
+  double seen[2] = {1.0, 1.0};
+  int axis = 0;
   for (const auto& [a, n, e, E] : {std::tuple{a_len, a_wid, e_len, L}, std::tuple{a_wid, a_len, e_wid, W}}) {
-    if (!(E > e)) continue;
+    const int k = axis++;
     const double s_a = a.dot(sensor_xy - visible.center);
     if (std::abs(s_a) <= 0.5 * e) continue;
     const double hidden = 1.0 - std::clamp((std::abs(s.dot(n)) - sin_grazing) / (sin_full - sin_grazing), 0.0, 1.0);
+    seen[k] = 1.0 - hidden;
+    if (!(E > e)) continue;
     c -= (s_a > 0.0 ? 1.0 : -1.0) * hidden * 0.5 * (E - e) * a;
   }
   CompletedRect out;
+  out.seen_length = seen[0];
+  out.seen_width = seen[1];
   out.center = c;
   out.heading = std::atan2(a_len.y(), a_len.x());
   out.length = std::max(e_len, L);
   out.width = std::max(e_wid, W);
   out.visible_length = e_len;
   out.visible_width = e_wid;
+  return out;
+}
+
+CompletedRect complete_cut(const CompletedRect& rect, const BevRect& visible, const Vec2& cut, const Vec2& sensor_xy,
+                           const Vec2& reference, double touch) {
+  if (!(cut.norm() > 0.5)) return rect;
+  const Vec2 n = cut.normalized();
+  // The face of the visible rectangle nearest the border line {p : n . (p - sensor) = 0}: the
+  // largest signed distance of a face's two corners (inside is negative).
+  const Vec2 a_len(std::cos(rect.heading), std::sin(rect.heading));
+  const Vec2 a_wid(-a_len.y(), a_len.x());
+  const double e_len = rect.visible_length;
+  const double e_wid = rect.visible_width;
+  // The visible rectangle's extents along rect's axes (rect may have swapped length and width).
+  double best = -std::numeric_limits<double>::infinity();
+  bool along_length = true;
+  double side = 1.0;
+  for (const auto& [a, b, ea, eb, is_len] :
+       {std::tuple{a_len, a_wid, e_len, e_wid, true}, std::tuple{a_wid, a_len, e_wid, e_len, false}}) {
+    for (const double sgn : {1.0, -1.0}) {
+      const Vec2 q = visible.center + sgn * 0.5 * ea * a;
+      const double d = std::max(n.dot(q + 0.5 * eb * b - sensor_xy), n.dot(q - 0.5 * eb * b - sensor_xy));
+      if (d > best) {
+        best = d;
+        along_length = is_len;
+        side = sgn;
+      }
+    }
+  }
+  if (best < -touch) return rect;  // the object does not reach the border: nothing is cut
+  const Vec2 a = along_length ? a_len : a_wid;
+  const double e = along_length ? e_len : e_wid;
+  const double E = along_length ? reference.x() : reference.y();
+  if (!(E > e)) return rect;
+  CompletedRect out = rect;
+  const double target = a.dot(visible.center) + side * 0.5 * (E - e);
+  out.center += (target - a.dot(rect.center)) * a;
+  (along_length ? out.visible_length : out.visible_width) = E;
+  (along_length ? out.partial_length : out.partial_width) = E - e;  // E is a guess: uncertain by (E - e)/2
+  out.length = std::max(out.length, out.visible_length);
+  out.width = std::max(out.width, out.visible_width);
   return out;
 }
 

@@ -98,26 +98,31 @@ void ObstacleKalmanFilter::predict(double dt) {
   P_ = A * P_ * A.transpose() + process_noise(dt);
 }
 
-KfInnovation ObstacleKalmanFilter::innovation(const Vec5& y) const {
+KfInnovation ObstacleKalmanFilter::innovation(const Vec5& y) const { return innovation(y, measurement_noise()); }
+
+KfInnovation ObstacleKalmanFilter::innovation(const Vec5& y, const Mat5& R) const {
   const Mat57 C = measurement_matrix();
   KfInnovation inn;
   inn.residual = y - C * x_;
   inn.residual(4) = angle_diff(y(4), x_(kPsi));
-  inn.S = C * P_ * C.transpose() + measurement_noise();
+  inn.S = C * P_ * C.transpose() + R;
   inn.mahalanobis2 = inn.residual.dot(inn.S.ldlt().solve(inn.residual));
   return inn;
 }
 
-KfInnovation ObstacleKalmanFilter::update(const Vec5& y) {
+KfInnovation ObstacleKalmanFilter::update(const Vec5& y) { return update(y, measurement_noise()); }
+
+KfInnovation ObstacleKalmanFilter::update(const Vec5& y, const Mat5& R) {
   if (!y.allFinite()) throw std::invalid_argument("ObstacleKalmanFilter::update: non-finite measurement");
-  const KfInnovation inn = innovation(y);
+  if (!R.allFinite()) throw std::invalid_argument("ObstacleKalmanFilter::update: non-finite measurement noise");
+  const KfInnovation inn = innovation(y, R);
   const Mat57 C = measurement_matrix();
   // K = P C^T S^-1, computed as (S^-1 C P)^T since S and P are symmetric.
   const Eigen::Matrix<double, 7, 5> K = inn.S.ldlt().solve(C * P_).transpose();
   x_ += K * inn.residual;
   x_(kPsi) = wrap_angle(x_(kPsi));
   const Mat7 IKC = Mat7::Identity() - K * C;
-  P_ = IKC * P_ * IKC.transpose() + K * measurement_noise() * K.transpose();
+  P_ = IKC * P_ * IKC.transpose() + K * R * K.transpose();
   return inn;
 }
 

@@ -21,6 +21,20 @@ double iou(const Box2& a, const Box2& b) {
   return uni > 0.0 ? inter / uni : 0.0;
 }
 
+// Bird's-eye direction out of the view through the left (u = 0) or right (u = width) image
+// border: the outward normal of that side plane of the image's frustum. With P = [M | p4] the
+// plane u = u_b is (P0 - u_b P2) . X~ = 0, inside where (P0 - u_b P2) . X~ >= 0 for the left
+// border (and the opposite sign for the right one), so the outward normal in the camera frame
+// is -(P0 - u_b P2)_{0:3} (left) or (P0 - u_b P2)_{0:3} (right).
+Vec2 cut_direction(const Camera& camera, const SE3& T_inertial_lidar, bool left) {
+  const double u_b = left ? 0.0 : static_cast<double>(camera.width);
+  const Vec3 n_cam = (camera.P.row(0) - u_b * camera.P.row(2)).head<3>().transpose();
+  const Vec3 out_cam = left ? Vec3(-n_cam) : n_cam;
+  const Vec3 out = T_inertial_lidar.so3() * (camera.T_cam_lidar.so3().inverse() * out_cam);
+  const Vec2 d = out.head<2>();
+  return d.norm() > 1e-9 ? Vec2(d.normalized()) : Vec2::Zero();
+}
+
 struct Candidate {
   std::vector<std::size_t> members;  // indices into the thinned, ground-free points
   double iou = 0.0;
@@ -39,11 +53,48 @@ void ObstacleMeasurementConfig::validate() const {
   require(std::isfinite(vertical_resolution) && vertical_resolution >= 0.0 && vertical_resolution < 45.0,
           "vertical_resolution", "must be in [0, 45) deg");
   require(std::isfinite(fit_cell) && fit_cell >= 0.0, "fit_cell", "must be finite and >= 0");
+  require(std::isfinite(merge_gap) && merge_gap >= 0.0, "merge_gap", "must be finite and >= 0");
+  require(std::isfinite(box_bearing_slack) && box_bearing_slack >= 0.0, "box_bearing_slack", "must be finite and >= 0");
   require(std::isfinite(max_length) && max_length > 0.0, "max_length", "must be finite and > 0");
   require(std::isfinite(border_px) && border_px >= 0.0, "border_px", "must be finite and >= 0");
   require(std::isfinite(face_view.grazing_angle) && face_view.grazing_angle >= 0.0, "grazing_angle", "must be >= 0 deg");
   require(std::isfinite(face_view.full_angle) && face_view.full_angle > face_view.grazing_angle && face_view.full_angle <= 90.0,
           "full_angle", "must be in (grazing_angle, 90] deg");
+}
+
+CompletedRect centre_on_box(const ObstacleMeasurement& m, const CompletedRect& rect) {
+  if (m.G_inertial.isZero()) return rect;
+  const Eigen::Matrix<double, 3, 4>& G = m.G_inertial;
+  // Midpoint of the image columns of the corners at the camera's height; nullopt behind it.
+  auto mid_u = [&](const Vec2& c) -> std::optional<double> {
+    const Vec2 u(std::cos(rect.heading), std::sin(rect.heading));
+    const Vec2 v(-u.y(), u.x());
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (const double a : {-0.5, 0.5}) {
+      for (const double b : {-0.5, 0.5}) {
+        const Vec2 p = c + a * rect.length * u + b * rect.width * v;
+        const Vec3 h = G * Eigen::Vector4d(p.x(), p.y(), m.camera_z, 1.0);
+        if (!(h.z() > 0.1)) return std::nullopt;
+        lo = std::min(lo, h.x() / h.z());
+        hi = std::max(hi, h.x() / h.z());
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
+  const Vec2 los = rect.center - m.sensor_xy;
+  if (los.norm() < 1e-6) return rect;
+  const Vec2 t(-los.y() / los.norm(), los.x() / los.norm());  // across the line of sight
+  CompletedRect out = rect;
+  for (int it = 0; it < 2; ++it) {
+    const auto m0 = mid_u(out.center);
+    const auto m1 = mid_u(out.center + 0.1 * t);
+    if (!m0 || !m1 || std::abs(*m1 - *m0) < 1e-9) return rect;
+    out.center += 0.1 * (m.box_centre_u - *m0) / (*m1 - *m0) * t;
+  }
+  const double unexplained = std::max({0.0, rect.length - rect.visible_length, rect.width - rect.visible_width});
+  if ((out.center - rect.center).norm() > 0.5 * unexplained + m.bearing_slack) return rect;
+  return out;
 }
 
 std::optional<ObstacleMeasurement> measure_box(std::span<const Vec3> points_lidar, std::span<const float> ages,
@@ -125,7 +176,28 @@ std::optional<ObstacleMeasurement> measure_box(std::span<const Vec3> points_lida
   ObstacleMeasurement m;
   m.num_clusters = clusters.size();
   m.fit_iou = cands[best].iou;
-  const Cluster& chosen = cands[best].members;
+  Cluster chosen = cands[best].members;
+  if (config.merge_gap > 0.0) {
+    // Single linkage at merge_gap among the box's clusters, starting from the chosen one.
+    const double g2 = config.merge_gap * config.merge_gap;
+    std::vector<char> joined(cands.size(), 0);
+    joined[best] = 1;
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (std::size_t j = 0; j < cands.size(); ++j) {
+        if (joined[j]) continue;
+        const bool close = std::any_of(cands[j].members.begin(), cands[j].members.end(), [&](std::size_t p) {
+          return std::any_of(chosen.begin(), chosen.end(), [&](std::size_t q) {
+            return (rel[p].head<2>() - rel[q].head<2>()).squaredNorm() <= g2;
+          });
+        });
+        if (!close) continue;
+        joined[j] = 1;
+        chosen.insert(chosen.end(), cands[j].members.begin(), cands[j].members.end());
+        grew = true;
+      }
+    }
+  }
   std::vector<std::size_t> cell_first;
   if (config.fit_cell > 0.0) {
     std::vector<Vec3> flat;
@@ -149,10 +221,22 @@ std::optional<ObstacleMeasurement> measure_box(std::span<const Vec3> points_lida
   m.sensor_xy = sensor.head<2>();
   m.range = (m.visible.center - m.sensor_xy).norm();
   m.cls = cls;
-  m.truncated = box.x1 <= config.border_px || box.x2 >= camera.width - config.border_px;
+  const bool cut_left = box.x1 <= config.border_px;
+  const bool cut_right = box.x2 >= camera.width - config.border_px;
+  m.truncated = cut_left || cut_right;
+  if (cut_left != cut_right) m.cut = cut_direction(camera, T_inertial_lidar, cut_left);
   m.prior = config.complete_hidden_extent ? config.priors.of(cls) : Vec2::Zero();
   m.face_view = config.face_view;
-  m.completed = complete_rect(m.visible, m.sensor_xy, m.prior, std::nullopt, m.face_view);
+  if (config.box_bearing && !m.truncated) {
+    const Mat4 T_cam_inertial = (T_inertial_lidar * camera.T_cam_lidar.inverse()).inverse().matrix();
+    m.G_inertial = camera.P * T_cam_inertial;
+    m.box_centre_u = 0.5 * (box.x1 + box.x2);
+    m.camera_z = (T_inertial_lidar * camera.T_cam_lidar.inverse()).translation().z();
+    m.bearing_slack = config.box_bearing_slack;
+  }
+  m.completed = complete_cut(complete_rect(m.visible, m.sensor_xy, m.prior, std::nullopt, m.face_view), m.visible,
+                             m.cut, m.sensor_xy, m.prior);
+  m.completed = centre_on_box(m, m.completed);
   return m;
 }
 

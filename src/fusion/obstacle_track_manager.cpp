@@ -22,6 +22,19 @@ Vec5 to_measurement(const CompletedRect& r, double psi_ref) {
   return y;
 }
 
+// R of a measurement: the filter's, plus for a partial view its unexplained extent p along
+// each object axis a: (p/2)^2 a a^T on the centre and p^2 on that visible extent.
+Mat5 measurement_noise(const ObstacleKalmanFilter& kf, const CompletedRect& r) {
+  Mat5 R = kf.measurement_noise();
+  const Vec2 a_len(std::cos(r.heading), std::sin(r.heading));
+  const Vec2 a_wid(-a_len.y(), a_len.x());
+  R.topLeftCorner<2, 2>() += 0.25 * (r.partial_length * r.partial_length * a_len * a_len.transpose() +
+                                     r.partial_width * r.partial_width * a_wid * a_wid.transpose());
+  R(2, 2) += r.partial_width * r.partial_width;
+  R(3, 3) += r.partial_length * r.partial_length;
+  return R;
+}
+
 }  // namespace
 
 void ObstacleTrackManagerConfig::validate() const {
@@ -184,11 +197,18 @@ std::vector<Obstacle> ObstacleTrackManager::step(double t, const std::vector<Obs
     for (Eigen::Index j = 0; j < m; ++j) {
       const ObstacleMeasurement& mj = meas[static_cast<std::size_t>(j)];
       if (config_.class_gate && mj.cls != tr.cls) continue;
+      // A box cut by the image border neither starts nor grows a tentative track.
+      if (mj.truncated && !tr.confirmed && !config_.birth_from_truncated) continue;
       // The measurement as this track would see it: completed along the track's axes.
-      const Vec2 reference = tr.confirmed ? mj.prior.cwiseMax(Vec2(x(kL), x(kW))) : mj.prior;
-      const Vec2 center = mj.prior.isZero() && !tr.confirmed
-                              ? mj.completed.center
-                              : complete_rect(mj.visible, mj.sensor_xy, reference, x(kPsi), mj.face_view).center;
+      const Vec2 size(x(kL), x(kW));
+      const Vec2 reference = tr.confirmed ? mj.prior.cwiseMax(size) : mj.prior;
+      const Vec2 center =
+          mj.prior.isZero() && !tr.confirmed
+              ? mj.completed.center
+              : centre_on_box(mj,
+                              complete_cut(complete_rect(mj.visible, mj.sensor_xy, reference, x(kPsi), mj.face_view),
+                                           mj.visible, mj.cut, mj.sensor_xy, mj.prior.cwiseMax(size)))
+                    .center;
       const Vec2 d = center - x.segment<2>(kX);
       if (!d.allFinite() || d.norm() > config_.max_distance) continue;
       const double d2 = d.dot(Sinv.solve(d));
@@ -214,7 +234,7 @@ std::vector<Obstacle> ObstacleTrackManager::step(double t, const std::vector<Obs
     hint.size = Vec2(x(kL), x(kW));
     hint.confirmed = tr.confirmed;
     const CompletedRect r = refine ? refine(mj, hint) : mj.completed;
-    tr.kf.update(to_measurement(r, x(kPsi)));
+    tr.kf.update(to_measurement(r, x(kPsi)), measurement_noise(tr.kf, r));
     ++tr.hits;
     tr.misses = 0;
     tr.prior = mj.prior;

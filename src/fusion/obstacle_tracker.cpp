@@ -21,6 +21,13 @@ void check_camera(const Camera& c) {
 
 std::vector<Box2> whole_image(const Camera& c) { return {Box2{0.0, 0.0, double(c.width), double(c.height)}}; }
 
+// Whether p lies in the rectangle r grown by `grow` on every side.
+bool inside_rect(const BevRect& r, const Vec2& p, double grow) {
+  const Vec2 u(std::cos(r.heading), std::sin(r.heading));
+  const Vec2 d = p - r.center;
+  return std::abs(d.dot(u)) <= 0.5 * r.length + grow && std::abs(d.x() * u.y() - d.y() * u.x()) <= 0.5 * r.width + grow;
+}
+
 }  // namespace
 
 void ObstacleTrackerConfig::validate() const {
@@ -32,6 +39,8 @@ void ObstacleTrackerConfig::validate() const {
   tracks.validate();
   require(std::isfinite(duplicate_distance) && duplicate_distance >= 0.0, "duplicate_distance",
           "must be finite and >= 0");
+  require(std::isfinite(exclusive_overlap) && exclusive_overlap >= 0.0 && exclusive_overlap <= 1.0,
+          "exclusive_overlap", "must be in [0, 1]");
 }
 
 ObstacleTracker::ObstacleTracker(const Camera& camera, const ObstacleTrackerConfig& config)
@@ -58,7 +67,15 @@ CompletedRect ObstacleTracker::refine(const ObstacleMeasurement& m, const TrackH
   // (a boat bigger than the prior, seen whole once).
   Vec2 reference = m.prior;
   if (config_.measurement.complete_hidden_extent && hint.confirmed) reference = reference.cwiseMax(hint.size);
-  return complete_rect(visible, m.sensor_xy, reference, hint.heading, m.face_view);
+  const CompletedRect r = complete_rect(visible, m.sensor_xy, reference, hint.heading, m.face_view);
+  // Cut by the image border: the track's size (or the prior) is the best guess of the extent.
+  CompletedRect out = complete_cut(r, visible, m.cut, m.sensor_xy, m.prior.cwiseMax(hint.size));
+  if (hint.confirmed) {
+    // A face seen squarely but shorter than the track's own size is a partial view.
+    out.partial_length = std::max(out.partial_length, out.seen_length * std::max(0.0, hint.size.x() - out.visible_length));
+    out.partial_width = std::max(out.partial_width, out.seen_width * std::max(0.0, hint.size.y() - out.visible_width));
+  }
+  return centre_on_box(m, out);
 }
 
 ObstacleFrame ObstacleTracker::process(const Frame& frame, const SE3& T_inertial_lidar, const WarningSink& sink) {
@@ -72,6 +89,7 @@ ObstacleFrame ObstacleTracker::process(const Frame& frame, const SE3& T_inertial
   where << "frame " << frame.index << " (t=" << frame.stamp << " s)";
   if (!std::isfinite(frame.stamp) || !T_inertial_lidar.matrix().allFinite()) {
     warn(sink, where.str() + ": non-finite stamp or pose; frame skipped");
+    out.has_pose = false;
     return out;
   }
   if (last_stamp_ && !(frame.stamp > *last_stamp_)) {
@@ -102,35 +120,59 @@ ObstacleFrame ObstacleTracker::process(const Frame& frame, const SE3& T_inertial
 
   // Measurements, one per box at most.
   const Vec3 up = config_.inertial_z_up ? Vec3::UnitZ() : Vec3(-Vec3::UnitZ());
-  std::vector<ObstacleMeasurement> meas;
+  auto measure = [&](std::size_t b, std::span<const std::uint32_t> indices) {
+    auto m = measure_box(merged.points, merged.age, indices, frustums[b].box(), dets[b].cls, camera_,
+                         T_inertial_lidar, up, config_.ground, config_.measurement);
+    if (m) {
+      m->detection_index = static_cast<int>(dets[b].index);
+      m->score = dets[b].detection.score;
+      m->label_track_id = dets[b].detection.track_id;
+    }
+    return m;
+  };
+  std::vector<std::pair<ObstacleMeasurement, std::size_t>> meas;  // with its box
   for (std::size_t b = 0; b < dets.size(); ++b) {
     if (!frustums.valid(b)) continue;
-    auto m = measure_box(merged.points, merged.age, selected[b], frustums[b].box(), dets[b].cls, camera_,
-                         T_inertial_lidar, up, config_.ground, config_.measurement);
-    if (!m) continue;
-    m->detection_index = static_cast<int>(dets[b].index);
-    m->score = dets[b].detection.score;
-    m->label_track_id = dets[b].detection.track_id;
-    meas.push_back(std::move(*m));
+    if (auto m = measure(b, selected[b])) meas.emplace_back(std::move(*m), b);
   }
-  // Duplicates (two boxes on one cluster): keep the better image fit, then the higher score.
-  std::vector<std::size_t> order(meas.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    if (meas[a].fit_iou != meas[b].fit_iou) return meas[a].fit_iou > meas[b].fit_iou;
-    return meas[a].score > meas[b].score;
+  // Visit by decreasing image fit (then score). A measurement whose centre lies within
+  // duplicate_distance of a kept one is a duplicate (two boxes on one cluster) and dropped.
+  // One with at least exclusive_overlap of its points inside a kept one's rectangle (grown by
+  // the clustering tolerance) took part of that object, e.g. of a boat passing in front of a
+  // moored one: its box is measured again without the points in the kept rectangles.
+  std::stable_sort(meas.begin(), meas.end(), [](const auto& a, const auto& b) {
+    if (a.first.fit_iou != b.first.fit_iou) return a.first.fit_iou > b.first.fit_iou;
+    return a.first.score > b.first.score;
   });
-  std::vector<char> keep(meas.size(), 1);
-  for (std::size_t oi = 0; oi < order.size(); ++oi) {
-    if (!keep[order[oi]]) continue;
-    for (std::size_t oj = oi + 1; oj < order.size(); ++oj) {
-      const std::size_t i = order[oi];
-      const std::size_t j = order[oj];
-      if (keep[j] && (meas[i].visible.center - meas[j].visible.center).norm() < config_.duplicate_distance) keep[j] = 0;
+  const double grow = config_.measurement.clustering.tolerance;
+  auto claimed = [&](const Vec2& p) {
+    return std::any_of(measurements_.begin(), measurements_.end(),
+                       [&](const ObstacleMeasurement& k) { return inside_rect(k.visible, p, grow); });
+  };
+  auto conflicts = [&](const ObstacleMeasurement& m) {
+    for (const ObstacleMeasurement& k : measurements_) {
+      if ((k.visible.center - m.visible.center).norm() < config_.duplicate_distance) return true;
     }
-  }
-  for (std::size_t i = 0; i < meas.size(); ++i) {
-    if (keep[i]) measurements_.push_back(std::move(meas[i]));
+    return false;
+  };
+  auto overlap = [&](const ObstacleMeasurement& m) {
+    std::size_t n = 0;
+    for (const Vec2& p : m.points) n += claimed(p) ? 1 : 0;
+    return m.points.empty() ? 0.0 : static_cast<double>(n) / static_cast<double>(m.points.size());
+  };
+  for (auto& [m, b] : meas) {
+    if (conflicts(m)) continue;
+    if (config_.exclusive_overlap > 0.0 && overlap(m) >= config_.exclusive_overlap) {
+      std::vector<std::uint32_t> rest;
+      rest.reserve(selected[b].size());
+      for (const std::uint32_t i : selected[b]) {
+        if (!claimed((T_inertial_lidar * merged.points[i]).head<2>())) rest.push_back(i);
+      }
+      auto again = measure(b, rest);
+      if (!again || conflicts(*again) || overlap(*again) >= config_.exclusive_overlap) continue;
+      m = std::move(*again);
+    }
+    measurements_.push_back(std::move(m));
   }
   out.num_measurements = measurements_.size();
   out.timing.clustering = watch.lap();

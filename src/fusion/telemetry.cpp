@@ -59,6 +59,9 @@ void TelemetryConfig::validate() const {
   require(std::isfinite(max_extrapolation) && max_extrapolation >= 0.0, "max_extrapolation",
           "must be finite and >= 0");
   attitude.validate();
+  require(std::isfinite(position_sigma_acc) && position_sigma_acc >= 0.0, "position_sigma_acc",
+          "must be finite and >= 0");
+  require(std::isfinite(position_sigma) && position_sigma >= 0.0, "position_sigma", "must be finite and >= 0");
 }
 
 SO3 axes_rotation(const std::string& axes) {
@@ -157,8 +160,47 @@ bool TelemetryProjector::add(const GnssFix& fix, const WarningSink& sink) {
   const auto T = T_ned_vessel(fix, sink);
   if (!T) return false;
   const SO3 R = filter_.update(fix.t, T->so3());
-  trajectory_.push_back(fix.t, SE3(R, T->translation()));
+  Vec3 p = T->translation();
+  if (config_.position_sigma_acc > 0.0) {
+    // NED axes from the fix's east/north/up standard deviations.
+    const Vec3 sigma = config_.position_sigma > 0.0
+                           ? Vec3::Constant(config_.position_sigma)
+                           : Vec3(fix.position_std.y(), fix.position_std.x(), fix.position_std.z());
+    p = filter_position(fix.t, p, sigma);
+  }
+  trajectory_.push_back(fix.t, SE3(R, p));
   return true;
+}
+
+Vec3 TelemetryProjector::filter_position(double t, const Vec3& p, const Vec3& sigma) {
+  constexpr double kInitialSpeedSigma = 5.0;  // m/s
+  if (!position_t_ || t - *position_t_ > config_.max_gap || !sigma.allFinite() || !(sigma.minCoeff() > 0.0)) {
+    position_t_ = t;
+    position_ = p;
+    velocity_.setZero();
+    const double s = sigma.allFinite() && sigma.minCoeff() > 0.0 ? 1.0 : 0.0;
+    for (int k = 0; k < 3; ++k) position_P_.row(k) << s * sigma(k) * sigma(k), 0.0, kInitialSpeedSigma * kInitialSpeedSigma;
+    return p;
+  }
+  const double dt = t - *position_t_;
+  const double q = config_.position_sigma_acc * config_.position_sigma_acc;
+  for (int k = 0; k < 3; ++k) {
+    // Predict with F = [1 dt; 0 1], Q = q [dt^3/3 dt^2/2; dt^2/2 dt] (white acceleration).
+    double p00 = position_P_(k, 0), p01 = position_P_(k, 1), p11 = position_P_(k, 2);
+    const double x = position_(k) + dt * velocity_(k);
+    p00 += 2.0 * dt * p01 + dt * dt * p11 + q * dt * dt * dt / 3.0;
+    p01 += dt * p11 + q * dt * dt / 2.0;
+    p11 += q * dt;
+    // Update with the fix: H = [1 0], R = sigma^2.
+    const double S = p00 + sigma(k) * sigma(k);
+    const double k0 = p00 / S, k1 = p01 / S;
+    const double r = p(k) - x;
+    position_(k) = x + k0 * r;
+    velocity_(k) += k1 * r;
+    position_P_.row(k) << (1.0 - k0) * p00, (1.0 - k0) * p01, p11 - k1 * p01;
+  }
+  position_t_ = t;
+  return position_;
 }
 
 std::optional<SE3> TelemetryProjector::T_ned_vessel_at(double t, const WarningSink& sink) const {

@@ -120,6 +120,7 @@ std::vector<Detection2D> CameraModel::detect(std::span<const CameraTruth> truths
     d.bbox = b;
     d.score = std::clamp(0.8 - 0.3 * (1.0 - t.visible) + 0.08 * ns, 0.05, 1.0);
     std::tie(d.category_id, d.category) = coco_category(t.cls);
+    d.track_id = t.id;  // the object that made the box (for evaluation; false positives keep -1)
     out.push_back(d);
   }
   std::poisson_distribution<int> fp(config_.false_positives);

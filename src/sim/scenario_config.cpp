@@ -138,8 +138,10 @@ ScenarioConfig scenario_preset(SceneKind scene) {
       c.gnss.horizontal_noise = 0.5;
       c.camera.width = 1032;              // Basler camera of seed 001
       c.camera.height = 778;
-      c.camera.fx = 900.0;
-      c.camera.fy = 900.0;
+      // The seed gives no lens; a 2.8 mm wide-angle lens on 4.65 um pixels (the 1/3" CCD of
+      // Basler's 1032 x 778 scout cameras): f = 2.8 / 0.00465 = 602 px, 81 x 66 deg.
+      c.camera.fx = 600.0;
+      c.camera.fy = 600.0;
       c.camera.cx = 516.0;
       c.camera.cy = 389.0;
       c.camera.position = Vec3(0.1, 0.0, -0.1);

@@ -163,6 +163,53 @@ void build_harbour(Builder& b) {
     buoy.heave = Sinusoid{0.1, 3.0, tr.uniform(0.0, 2.0 * kPi)};
     b.add(std::move(buoy));
   }
+  // Boats leaving their berths for the harbour mouth: from rest between two piers (y = -10),
+  // southwards within 35 deg of due south, across the ego's course 15-50 m ahead of the ego
+  // (so that the forward camera sees them pass at 15-50 m), to the breakwater. A start behind
+  // a pier moves the crossing point or turns the course (first clear choice). Drawn last, so
+  // that the actors above do not change.
+  const int n_cross = static_cast<int>(std::lround(6.0 * density * cfg.duration / 60.0));
+  for (int k = 0; k < n_cross; ++k) {
+    const double t_cross = cfg.duration * (k + 0.5) / n_cross + tr.uniform(-2.0, 2.0);
+    const double ahead0 = tr.uniform(15.0, 50.0);
+    const double a0 = tr.uniform(-35.0, 35.0) * kPi / 180.0;
+    SpeedLimits bl;
+    bl.cruise = tr.uniform(2.5, 5.0);
+    bl.accel = 0.6;
+    bl.brake = 0.5;
+    bl.lateral = 0.8;
+    const double heave_amplitude = tr.uniform(0.05, 0.15);
+    const double heave_period = tr.uniform(3.0, 6.0);
+    const double heave_phase = tr.uniform(0.0, 2.0 * kPi);
+    for (const double shift : {0.0, 8.0, -8.0, 16.0, -16.0}) {
+      const double ahead = std::clamp(ahead0 + shift, 15.0, 50.0);
+      bool placed = false;
+      for (const double a : {a0, -a0, 0.0}) {
+        const Vec2 x_c = ego_path.position(ego_motion.distance(t_cross) + ahead);
+        const Vec2 u(std::sin(a), -std::cos(a));
+        const double before = (-10.0 - x_c.y()) / std::cos(a);
+        const double after = (x_c.y() - (y_break + 15.0)) / std::cos(a);
+        const Vec2 start = x_c - before * u;
+        const bool blocked = std::any_of(piers.begin(), piers.end(), [&](const auto& p) {
+          for (double s = 0.0; s <= before; s += 1.0) {
+            const Vec2 q = start + s * u;
+            if (q.y() > -p.second - 3.0 && std::abs(q.x() - p.first) < 14.0) return true;
+          }
+          return false;
+        });
+        if (blocked) continue;
+        const Path2D path({start, x_c + after * u});
+        const double t_reach = time_at(SpeedProfile(path, bl, {}, 0.0, 0.0), before);
+        Actor boat =
+            b.make_actor(ObjectClass::Boat, path, SpeedProfile(path, bl, {}, t_cross - t_reach, 0.0), "crossing");
+        boat.z_above_surface = 0.5 * boat.size.z() - 0.4;
+        boat.heave = Sinusoid{heave_amplitude, heave_period, heave_phase};
+        placed = b.add(std::move(boat));
+        break;
+      }
+      if (placed) break;
+    }
+  }
   b.finish();
 }
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -81,6 +83,32 @@ TEST(ObstacleKalmanFilter, UpdateEqualsClosedForm) {
   // x+ = 10 + 0.5 / 0.59 * 0.4, vx+ = 1 + 0.2 / 0.59 * 0.4 (x and y decouple).
   EXPECT_NEAR(kf.state()(kX), 10.0 + 0.5 / 0.59 * 0.4, 1e-12);
   EXPECT_NEAR(kf.state()(kVx), 1.0 + 0.2 / 0.59 * 0.4, 1e-12);
+}
+
+TEST(ObstacleKalmanFilter, UpdateWithItsOwnNoiseEqualsClosedForm) {
+  // A partial view: the centre uncertain by 1 m along x (R_xx += 1), as the track manager
+  // gives it; the closed form with that R, and the scalar x gain 0.5 / (0.5 + 0.09 + 1).
+  ObstacleKalmanFilter kf(ObstacleKfConfig{});
+  Vec7 x;
+  x << 10, -4, 2, 5, 1, -1, 0.3;
+  const Mat7 P = Mat7::Identity() * 0.5;
+  kf.set_state(x, P);
+  Mat5 R = kf.measurement_noise();
+  R(0, 0) += 1.0;
+  Vec5 y;
+  y << 10.4, -3.8, 2.2, 4.7, 0.35;
+  const KfInnovation pre = kf.innovation(y, R);
+  kf.update(y, R);
+  const Mat57 C = ObstacleKalmanFilter::measurement_matrix();
+  const Mat5 S = C * P * C.transpose() + R;
+  EXPECT_TRUE(pre.S.isApprox(S, 1e-12));
+  const Eigen::Matrix<double, 7, 5> K = P * C.transpose() * S.inverse();
+  EXPECT_TRUE(kf.state().isApprox(x + K * (y - C * x), 1e-12));
+  EXPECT_TRUE(kf.covariance().isApprox((Mat7::Identity() - K * C) * P, 1e-10));
+  EXPECT_NEAR(kf.state()(kX), 10.0 + 0.5 / 1.59 * 0.4, 1e-12);
+  Mat5 bad = R;
+  bad(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(kf.update(y, bad), std::invalid_argument);
 }
 
 TEST(ObstacleKalmanFilter, HeadingResidualIsWrapped) {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -108,6 +109,84 @@ std::vector<Vec3> box_surface(const Vec2& c, double yaw, double l, double w, dou
     }
   }
   return out;
+}
+
+TEST(CompleteCut, ABoxCutByTheBorderCompletesTowardsTheCut) {
+  // A boat 20 m ahead, its length along x, the view's border line x = 20.5 through the
+  // sensor's side (cut = +x): a visible 3 m x 2 m rectangle centred at (19, 5) whose +x face
+  // lies 0 m inside the border. Reference 7 m: the centre moves by (7 - 3)/2 = 2 m along +x,
+  // the visible length becomes the reference, the partial extent 4 m; the width is untouched.
+  const Vec2 sensor(20.5, -10.0);
+  BevRect visible;
+  visible.center = Vec2(19.0, 5.0);
+  visible.heading = 0.0;
+  visible.length = 3.0;
+  visible.width = 2.0;
+  CompletedRect rect;
+  static_cast<BevRect&>(rect) = visible;
+  rect.visible_length = 3.0;
+  rect.visible_width = 2.0;
+  const CompletedRect out = complete_cut(rect, visible, Vec2(1.0, 0.0), sensor, Vec2(7.0, 2.5));
+  EXPECT_NEAR(out.center.x(), 21.0, 1e-12);
+  EXPECT_NEAR(out.center.y(), 5.0, 1e-12);
+  EXPECT_NEAR(out.visible_length, 7.0, 1e-12);
+  EXPECT_NEAR(out.partial_length, 4.0, 1e-12);
+  EXPECT_NEAR(out.length, 7.0, 1e-12);
+  EXPECT_NEAR(out.visible_width, 2.0, 1e-12);
+  EXPECT_NEAR(out.partial_width, 0.0, 1e-12);
+  // No cut, a face farther than `touch` (1 m) inside the border, or a reference not longer
+  // than the visible extent: unchanged.
+  EXPECT_TRUE(complete_cut(rect, visible, Vec2::Zero(), sensor, Vec2(7.0, 2.5)).center.isApprox(rect.center));
+  EXPECT_TRUE(complete_cut(rect, visible, Vec2(1.0, 0.0), Vec2(22.0, -10.0), Vec2(7.0, 2.5)).center.isApprox(rect.center));
+  EXPECT_TRUE(complete_cut(rect, visible, Vec2(1.0, 0.0), sensor, Vec2(2.5, 2.5)).center.isApprox(rect.center));
+}
+
+TEST(CentreOnBox, MovesTheSilhouetteAcrossTheLineOfSightOntoTheBoxColumn) {
+  // Camera at the inertial origin (z up), 2 m high, looking along +x: camera z = x, camera
+  // x = -y, camera y = -z; fx = 600, cx = 516. A 4 m x 2 m rectangle at (20, 0) of which 2 m
+  // were seen (unexplained 2 m: shifts up to 1 m + slack 1 m allowed).
+  Mat3 R_cam_inertial;
+  R_cam_inertial << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  const SE3 T_cam_inertial(SO3::from_matrix(R_cam_inertial), -(R_cam_inertial * Vec3(0, 0, 2)));
+  Eigen::Matrix<double, 3, 4> P = Eigen::Matrix<double, 3, 4>::Zero();
+  P << 600, 0, 516, 0, 0, 600, 389, 0, 0, 0, 1, 0;
+  ObstacleMeasurement m;
+  m.G_inertial = P * T_cam_inertial.matrix();
+  m.camera_z = 2.0;
+  m.sensor_xy = Vec2::Zero();
+  m.bearing_slack = 1.0;
+  CompletedRect rect;
+  rect.center = Vec2(20.0, 0.0);
+  rect.heading = 0.0;
+  rect.length = 4.0;
+  rect.width = 2.0;
+  rect.visible_length = 2.0;
+  rect.visible_width = 2.0;
+  auto mid_u = [&](const CompletedRect& r) {
+    double lo = 1e9, hi = -1e9;
+    for (const double a : {-0.5, 0.5}) {
+      for (const double b : {-0.5, 0.5}) {
+        const Vec3 h = m.G_inertial * Eigen::Vector4d(r.center.x() + a * r.length, r.center.y() + b * r.width, 2.0, 1.0);
+        lo = std::min(lo, h.x() / h.z());
+        hi = std::max(hi, h.x() / h.z());
+      }
+    }
+    return 0.5 * (lo + hi);
+  };
+  EXPECT_NEAR(mid_u(rect), 516.0, 1e-9);  // centred on the optical axis
+  m.box_centre_u = 531.0;  // about 0.5 m to the right (-y) at 20 m
+  const CompletedRect out = centre_on_box(m, rect);
+  EXPECT_NEAR(mid_u(out), 531.0, 0.05);
+  EXPECT_LT(out.center.y(), -0.4);
+  EXPECT_GT(out.center.y(), -0.6);
+  EXPECT_NEAR(out.center.x(), 20.0, 1e-9);  // across the line of sight only
+  // A box 100 px off (about 3.3 m): beyond 1 m + slack, the cluster is not the box's object.
+  m.box_centre_u = 616.0;
+  EXPECT_TRUE(centre_on_box(m, rect).center.isApprox(rect.center));
+  // Without the projection (box_bearing off, or a cut box): unchanged.
+  m.G_inertial.setZero();
+  m.box_centre_u = 531.0;
+  EXPECT_TRUE(centre_on_box(m, rect).center.isApprox(rect.center));
 }
 
 TEST(MeasureBox, PicksTheBoxedObjectNotTheWallBehindAndCompletesIt) {

@@ -1,106 +1,79 @@
-// The fusion on the simulator's harbour scene (liotrack::sim, config/sim/harbour.yaml values):
-// an integration check through the Dataset interface, with the numbers printed. The
-// simulator's 2D boxes carry no ground-truth track id, so obstacles are matched to the nearest
-// labelled object within 3 m.
+// The fusion on the simulator's harbour preset (config/sim/harbour.yaml: VLP-16 at 2 m, the
+// Basler 1032 x 778 camera with a 2.8 mm lens, boats crossing 15-50 m ahead) through the
+// Dataset interface, scored by evaluate_obstacles against the simulator's boxes: the floors of
+// the harbour issue with ground-truth poses (docs/fusion.md gives the telemetry numbers).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <map>
 #include <numbers>
-#include <set>
+#include <vector>
 
-#include "liotrack/fusion/fusion_run.hpp"
+#include "liotrack/fusion/fusion_evaluation.hpp"
 #include "liotrack/sim/sim_dataset.hpp"
 #include "liotrack/sim/simulator.hpp"
-#include "testing/testing.hpp"
 
 namespace liotrack {
 namespace {
 
 double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
-  return v.empty() ? std::nan("") : v[v.size() / 2];
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-ScenarioConfig harbour(double duration) {
-  ScenarioConfig sc;
-  sc.scene = SceneKind::Harbour;
-  sc.duration = duration;
-  sc.ego_speed = 2.5;
-  sc.traffic_speed = 4.0;
-  sc.mount_height = 2.0;
-  sc.lidar.model = "vlp16";
-  sc.lidar.beams = 16;
-  sc.lidar.elevations = {-15, -13, -11, -9, -7, -5, -3, -1, 1, 3, 5, 7, 9, 11, 13, 15};
-  sc.camera.width = 1032;
-  sc.camera.height = 778;
-  sc.camera.fx = 900;
-  sc.camera.fy = 900;
-  sc.camera.cx = 516;
-  sc.camera.cy = 389;
-  sc.gnss.attitude_convention = AttitudeConvention::NedFrd;
-  sc.threads = 1;
-  return sc;
-}
-
-TEST(SimHarbour, RunsAndReportsNoStaticObjectAsMoving) {
-  const SimDataset data(simulate(harbour(30.0)));
-  FusionRunConfig cfg;
+TEST(SimHarbour, GroundTruthPosesMeetTheHarbourFloors) {
+  ScenarioConfig sc = scenario_preset(SceneKind::Harbour);
+  sc.duration = 60.0;  // seed 1 (the preset's); seed 2 gives 0.40 m / 0.3 deg (docs/fusion.md)
+  sc.threads = 2;
+  const SimDataset data(simulate(sc));
+  FusionRunConfig cfg = FusionRunConfig::harbour();
   cfg.poses = PoseSource::GroundTruth;
-  cfg.tracker.ground.sensor_height = 2.0;
-  cfg.tracker.measurement.vertical_resolution = 2.0;
-  const FusionResult r = track_obstacles(data, cfg);
+  std::size_t observed = 0;
+  const EvaluatedFusion run = track_and_evaluate(data, cfg, harbour_evaluation(), {}, nullptr,
+                                                 [&](const Frame&, const ObstacleFrame&, const ObstacleTracker*) {
+                                                   ++observed;
+                                                 });
+  const FusionResult& r = run.result;
   ASSERT_EQ(r.frames.size(), data.size());
+  EXPECT_EQ(observed, data.size());
+  EXPECT_EQ(run.labels.size(), data.size());
   EXPECT_EQ(r.skipped_frames, 0u);
-  std::map<int, std::set<int>> ids;
-  std::vector<double> pos_err;
-  std::vector<double> yaw_err;
-  std::size_t moving_reports = 0;
-  for (const ObstacleFrame& of : r.frames) {
-    const Frame f = data.frame(of.frame_index);
-    for (const Obstacle& o : of.obstacles) {
-      ASSERT_TRUE(o.position.allFinite() && o.velocity.allFinite() && std::isfinite(o.heading));
-      if (o.motion != MotionState::Moving) continue;
-      ++moving_reports;
-      // The nearest labelled object within 3 m of a moving obstacle must itself move.
-      const Object3D* near = nullptr;
-      double best = 3.0;
-      for (const Object3D& gt : f.objects_gt) {
-        const double d = (o.position - (of.T_inertial_lidar * gt.box.center).head<2>()).norm();
-        if (d < best) {
-          best = d;
-          near = &gt;
-        }
-      }
-      if (near) {
-        EXPECT_GT(near->velocity.norm(), 0.3) << "frame " << of.frame_index << ": obstacle " << o.id
-                                              << " reported moving on a static " << to_string(near->cls);
-      }
-    }
-    for (const Object3D& gt : f.objects_gt) {
-      if (gt.cls != ObjectClass::Boat) continue;
-      const Vec2 c = (of.T_inertial_lidar * gt.box.center).head<2>();
-      const Obstacle* m = nullptr;
-      for (const Obstacle& o : of.obstacles) {
-        if (o.state == TrackState::Confirmed && (o.position - c).norm() < 3.0 &&
-            (!m || (o.position - c).norm() < (m->position - c).norm())) {
-          m = &o;
-        }
-      }
-      if (!m) continue;
-      ids[gt.id].insert(m->id);
-      if (gt.box.center.head<2>().norm() <= 50.0) {
-        pos_err.push_back((m->position - c).norm());
-        yaw_err.push_back(std::abs(angle_diff_mod_pi(m->heading, gt.box.transformed(of.T_inertial_lidar).yaw)));
-      }
-    }
+  const ObstacleEvaluation& e = run.evaluation;
+  // The moving row is the moving samples of the matches.
+  std::size_t moving_matches = 0;
+  for (const ObstacleMatch& m : e.matches) moving_matches += m.moving ? 1 : 0;
+  EXPECT_EQ(e.moving.matched, moving_matches);
+
+  // No static structure (quay, piers, moored boats, buoys) reported as a moving obstacle.
+  EXPECT_EQ(e.false_moving_reports, 0u);  // measured 0
+
+  // Moving boats within 50 m: enough samples, centre and heading within the floors.
+  std::vector<double> centre, heading;
+  for (const ObstacleMatch& m : e.matches) {
+    if (!m.moving) continue;
+    centre.push_back(m.centre_error);
+    heading.push_back(m.heading_error * 180.0 / std::numbers::pi);
   }
-  std::printf("harbour 30 s, ground-truth poses: %zu boat samples within 50 m, median position error %.3f m, "
-              "heading error (mod 180) %.2f deg; %zu moving reports\n",
-              pos_err.size(), median(pos_err), median(yaw_err) * 180.0 / std::numbers::pi, moving_reports);
-  for (const auto& [gid, s] : ids) std::printf("  boat %d: %zu obstacle ids\n", gid, s.size());
+  EXPECT_GE(centre.size(), 400u);                 // measured 532
+  EXPECT_LE(median(centre), 0.5);                 // measured 0.274 m
+  EXPECT_LE(median(heading), 10.0);               // measured 0.21 deg
+  EXPECT_LE(e.all.centre_median, 0.5);            // all boats: measured 0.293 m over 666 samples
+  EXPECT_LE(e.all.heading_median * 180.0 / std::numbers::pi, 10.0);
+
+  // Every moving boat that comes within 35 m is tracked over most of its scored life with one
+  // id (the seed's 0 id switches); the one moving boat never nearer than 38 m is seen too
+  // little by the camera's detector to be scored here.
+  std::size_t near_movers = 0;
+  for (const LabelledObjectSummary& o : e.objects) {
+    if (!o.moving || o.min_range > 35.0) continue;
+    ++near_movers;
+    EXPECT_EQ(o.obstacle_ids.size(), 1u) << "boat " << o.id;
+    EXPECT_EQ(o.id_switches, 0u) << "boat " << o.id;
+    EXPECT_GE(static_cast<double>(o.matched), 0.6 * static_cast<double>(o.frames)) << "boat " << o.id;
+  }
+  EXPECT_GE(near_movers, 5u);  // measured 5 (ids 39, 40, 42, 43, 44)
 }
 
 }  // namespace

@@ -267,3 +267,65 @@ TEST(AttitudeFilter, ComplementaryRemovesTelemetryNoiseOfWaveRoll) {
 
 }  // namespace
 }  // namespace liotrack
+
+namespace liotrack {
+namespace {
+
+// The constant-velocity filter of the fix positions: a vessel at 2.5 m/s due north-east with
+// 0.5 m white noise on each fix (10 Hz, the simulated harbour's telemetry). After 5 s of
+// settling the filtered positions must be well closer to the truth than the raw ones and carry
+// no lag along the track (a constant velocity is the filter's own model).
+TEST(Telemetry, PositionFilterReducesWhiteFixNoiseWithoutLag) {
+  const double lat0 = 44.4056, lon0 = 8.926;
+  const double m_per_deg_lat = 111132.0, m_per_deg_lon = 111320.0 * std::cos(lat0 * kDeg);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  TelemetryConfig raw_cfg;  // one fixed origin for all three (a noisy first fix would shift it)
+  raw_cfg.origin_from_first_fix = false;
+  raw_cfg.origin_latitude = lat0;
+  raw_cfg.origin_longitude = lon0;
+  TelemetryConfig kf_cfg = raw_cfg;
+  kf_cfg.position_sigma_acc = 0.5;
+  kf_cfg.position_sigma = 0.5;
+  TelemetryProjector truth(raw_cfg), raw(raw_cfg), kf(kf_cfg);
+  double raw_ss = 0.0, kf_ss = 0.0, along = 0.0;
+  int n = 0;
+  const Vec2 dir = Vec2(1.0, 1.0).normalized();  // (north, east)
+  for (int k = 0; k <= 600; ++k) {
+    const double t = 0.1 * k;
+    const Vec2 ne = 2.5 * t * dir;
+    const Vec2 e(noise(testing::rng()), noise(testing::rng()));
+    const Vec3 rpy(0.0, 0.0, std::atan2(dir.y(), dir.x()));
+    ASSERT_TRUE(truth.add(fix_at(t, lat0 + ne.x() / m_per_deg_lat, lon0 + ne.y() / m_per_deg_lon, 0.0, rpy)));
+    const GnssFix noisy =
+        fix_at(t, lat0 + (ne.x() + e.x()) / m_per_deg_lat, lon0 + (ne.y() + e.y()) / m_per_deg_lon, 0.0, rpy);
+    ASSERT_TRUE(raw.add(noisy));
+    ASSERT_TRUE(kf.add(noisy));
+    if (t < 5.0) continue;
+    const Vec2 p = truth.trajectory().poses().back().T_world_body.translation().head<2>();
+    const Vec2 d_raw = raw.trajectory().poses().back().T_world_body.translation().head<2>() - p;
+    const Vec2 d_kf = kf.trajectory().poses().back().T_world_body.translation().head<2>() - p;
+    raw_ss += d_raw.squaredNorm();
+    kf_ss += d_kf.squaredNorm();
+    along += d_kf.dot(dir);
+    ++n;
+  }
+  const double raw_rms = std::sqrt(raw_ss / n), kf_rms = std::sqrt(kf_ss / n);
+  RecordProperty("raw_rms_m", std::to_string(raw_rms));
+  RecordProperty("kf_rms_m", std::to_string(kf_rms));
+  RecordProperty("along_m", std::to_string(along / n));
+  EXPECT_NEAR(raw_rms, 0.5 * std::sqrt(2.0), 0.06);  // the noise itself: 0.71 m
+  EXPECT_LT(kf_rms, 0.5 * raw_rms);                  // measured 0.29 m (raw 0.71 m)
+  EXPECT_LT(std::abs(along / n), 0.1);               // measured 0.004 m
+}
+
+TEST(Telemetry, PositionFilterConfigIsChecked) {
+  TelemetryConfig c;
+  c.position_sigma_acc = -1.0;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.position_sigma_acc = 0.5;
+  c.position_sigma = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace liotrack

@@ -182,11 +182,24 @@ TEST(CameraModel, PixelNoiseAndMissesMatchTheConfig) {
             std::pow(d.bbox.y2 - 200, 2);
       EXPECT_EQ(d.image_id, k);
       EXPECT_EQ(d.category, "car");
+      EXPECT_EQ(d.track_id, 1);  // the object that made the box
     }
   }
   const double p = 0.8 / (1.0 + std::pow(10.0 / 60.0, 4));
   EXPECT_NEAR(static_cast<double>(hits) / n, p, 4.0 * std::sqrt(p * (1 - p) / n));
   EXPECT_NEAR(std::sqrt(s2 / (4.0 * hits)), 3.0, 0.06);
+  // False positives belong to no object.
+  CameraConfig fc;
+  fc.false_positives = 3.0;
+  const CameraModel fp_cam(fc);
+  std::size_t fps = 0;
+  for (int k = 0; k < 20; ++k) {
+    for (const auto& d : fp_cam.detect({}, k, rng)) {
+      EXPECT_EQ(d.track_id, -1);
+      ++fps;
+    }
+  }
+  EXPECT_GT(fps, 0u);
 }
 
 }  // namespace

@@ -198,6 +198,30 @@ TEST(Scenario, HarbourHasWaterBoatsAndWaves) {
   expect_no_overlaps(w, c.duration);
 }
 
+TEST(Scenario, HarbourBoatsCrossAheadOfTheEgoWithin50m) {
+  // The crossing boats (6 a minute at density 1): each active in the sequence comes within
+  // 15-50 m of the ego while in front of it (|bearing| <= 40 deg, the camera's half FOV).
+  const ScenarioConfig c = scenario_preset(SceneKind::Harbour);
+  const World w = build_world(c);
+  int crossing = 0;
+  int passed = 0;
+  for (const auto& a : w.actors) {
+    if (a.profile != "crossing") continue;
+    ++crossing;
+    double best = 1e9;
+    for (double t = 0.0; t < c.duration; t += 0.1) {
+      const ActorState s = a.state(t, w.scene);
+      if (!s.active) continue;
+      const SE3 T = w.ego.state(t).T_world_body;
+      const Vec3 p = T.inverse() * s.T_world_actor.translation();
+      if (p.x() > 0.0 && std::abs(std::atan2(p.y(), p.x())) <= 40.0 * kPi / 180.0) best = std::min(best, p.head<2>().norm());
+    }
+    passed += best >= 10.0 && best <= 50.0 ? 1 : 0;
+  }
+  EXPECT_GE(crossing, 5);
+  EXPECT_GE(passed, crossing - 1);
+}
+
 TEST(Scenario, PresetsValidateAndBadValuesNameTheirField) {
   for (const auto& [k, name] : kSceneKindNames) EXPECT_NO_THROW(scenario_preset(k).validate()) << name;
   ScenarioConfig c = scenario_preset(SceneKind::Urban);

@@ -87,6 +87,16 @@ struct BevRect {
 struct CompletedRect : BevRect {
   double visible_length = 0.0;  ///< m
   double visible_width = 0.0;   ///< m
+  /// How squarely the faces show the length / width extent: 1 - the hidden fraction of
+  /// complete_rect (1 also when the sensor lies within the visible extent along that axis).
+  double seen_length = 1.0;
+  double seen_width = 1.0;
+  /// m, extent a partial view leaves unexplained along the length / width axis (a face seen
+  /// squarely but shorter than the track's size: split by gaps in the scan lines, or partly
+  /// occluded), or the guessed hidden part of a cut one (complete_cut); the centre is then
+  /// uncertain by half of it along that axis. Set by complete_cut and the tracker's refiner.
+  double partial_length = 0.0;
+  double partial_width = 0.0;
 };
 
 /// Completion of the hidden extent (step 5). `reference` is (length, width) of the object
@@ -94,6 +104,20 @@ struct CompletedRect : BevRect {
 /// enough) when known. The result's heading is the object's length axis (mod pi).
 [[nodiscard]] CompletedRect complete_rect(const BevRect& visible, const Vec2& sensor_xy, const Vec2& reference,
                                           std::optional<double> heading_hint, const FaceView& view = {});
+
+/// Completion across the side of the camera's view (a box touching the image border, seed 001
+/// Fig. 10: "the obstacle appears partially in the camera"): the frustum cuts the cluster at
+/// the border line through the sensor, {p : cut . (p - sensor_xy) = 0}, with `cut` the unit
+/// bird's-eye direction out of the view (zero: no cut). The face of the visible rectangle
+/// nearest that line is the cut one (none when it lies farther than `touch` inside: the object
+/// does not reach the border); along the axis across that face the centre's component becomes
+/// the visible rectangle's plus (E - e)/2 towards the cut, with E the reference extent, the
+/// visible extent is reported as E (a cut extent says nothing about the size) and the partial
+/// extent along it as E - e (E is a guess: the Kalman update hardly moves the track along the
+/// cut axis, so a wrong E gives no spurious motion). The other axis
+/// keeps `rect` (complete_rect's result for `visible`). Nothing changes when E <= e.
+[[nodiscard]] CompletedRect complete_cut(const CompletedRect& rect, const BevRect& visible, const Vec2& cut,
+                                         const Vec2& sensor_xy, const Vec2& reference, double touch = 1.0);
 
 /// The rectangle of a bird's-eye point set by `fit` (length >= width, heading mod pi).
 [[nodiscard]] BevRect fit_rect(std::span<const Vec2> points, RectFit fit, const LShapeConfig& lshape = {});

@@ -63,6 +63,7 @@ struct ObstacleFrame {
   std::size_t frame_index = 0;
   double stamp = 0.0;                ///< s
   SE3 T_inertial_lidar;              ///< the platform pose used
+  bool has_pose = true;              ///< false: the frame was skipped (no or a non-finite pose)
   std::vector<Obstacle> obstacles;   ///< reported tracks (confirmed and coasting)
   std::size_t num_detections = 0;    ///< usable 2D boxes of the frame
   std::size_t num_measurements = 0;  ///< boxes that gave a cluster

@@ -68,8 +68,13 @@ class ObstacleKalmanFilter {
   void predict(double dt);
   /// Innovation of y against the current state (no change of state).
   [[nodiscard]] KfInnovation innovation(const Vec5& y) const;
+  /// The same with the measurement noise R of this measurement.
+  [[nodiscard]] KfInnovation innovation(const Vec5& y, const Mat5& R) const;
   /// Standard update (Joseph form); returns the innovation used.
   KfInnovation update(const Vec5& y);
+  /// The same with the measurement noise R of this measurement (e.g. a partial view, whose
+  /// centre is uncertain along one axis). Throws std::invalid_argument for non-finite y or R.
+  KfInnovation update(const Vec5& y, const Mat5& R);
 
   [[nodiscard]] const Vec7& state() const { return x_; }
   [[nodiscard]] const Mat7& covariance() const { return P_; }

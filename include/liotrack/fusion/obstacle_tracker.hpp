@@ -4,7 +4,8 @@
 //   cull the sweep to the camera's view -> SweepMerger (last M sweeps, motion compensated with
 //   T_inertial_lidar) -> FrustumSet of the frame's usable 2D boxes -> per box measure_box
 //   (thinning, water/ground removal, bird's-eye clustering, cluster choice, rectangle) ->
-//   duplicate suppression -> ObstacleTrackManager (association, Kalman filter, births,
+//   duplicates and exclusive clusters (a box whose cluster lies largely in a better-fitting
+//   box's rectangle is measured again without those points) -> ObstacleTrackManager (association, Kalman filter, births,
 //   deaths, motion). For a matched track the refiner moves the older sweeps' points of its
 //   cluster by the track's velocity (compensate_object_motion) and completes the hidden extent
 //   with the track's heading and size.
@@ -38,6 +39,8 @@ struct ObstacleTrackerConfig {
   bool inertial_z_up = false;            ///< false: NED (up = -z); true: z-up world
   bool compensate_object_motion = true;  ///< move older sweeps' points by the track velocity
   double duplicate_distance = 1.0;       ///< m, measurements closer than this: keep the better fit
+  double exclusive_overlap = 0.3;        ///< share of a box's cluster inside a better box's rectangle that
+                                         ///< makes it measured again without those points (0 = off)
 
   template <class V>
   void fields(V& v) {
@@ -50,6 +53,8 @@ struct ObstacleTrackerConfig {
     v("inertial_z_up", inertial_z_up, "inertial frame z points up (false: NED, z down)");
     v("compensate_object_motion", compensate_object_motion, "move older sweeps' points by the track velocity");
     v("duplicate_distance", duplicate_distance, "m, closer measurements are duplicates");
+    v("exclusive_overlap", exclusive_overlap,
+      "share of a cluster inside a better-fitting box's rectangle that makes its box measured again without it");
   }
   void validate() const;
 };

@@ -39,6 +39,10 @@ struct TelemetryConfig {
   double max_gap = 0.5;                ///< s, longest interval between fixes to interpolate over
   double max_extrapolation = 0.15;     ///< s, hold the first/last fix this long beyond it
   AttitudeFilterConfig attitude;       ///< optional filtering of roll, pitch, yaw
+  /// Optional constant-velocity Kalman filter of the fix positions (per NED axis, causal):
+  /// white acceleration of this density, 0 = off (raw fixes). Reset after a gap > max_gap.
+  double position_sigma_acc = 0.0;     ///< m/s^2/sqrt(Hz)
+  double position_sigma = 0.0;         ///< m, 1-sigma fix noise for it (0: each fix's position_std)
 
   template <class V>
   void fields(V& v) {
@@ -53,6 +57,8 @@ struct TelemetryConfig {
     v("max_gap", max_gap, "s, longest gap between fixes that is interpolated");
     v("max_extrapolation", max_extrapolation, "s, how long the first/last fix is held");
     v("attitude", attitude, "attitude filtering");
+    v("position_sigma_acc", position_sigma_acc, "m/s^2/sqrt(Hz), constant-velocity filter of the fix positions, 0 = off");
+    v("position_sigma", position_sigma, "m, fix position noise for that filter (0: the fixes' own std)");
   }
   void validate() const;
 };
@@ -114,6 +120,13 @@ class TelemetryProjector {
   double origin_altitude_ = 0.0;
   AttitudeFilter filter_;
   Trajectory trajectory_;
+  // Constant-velocity filter of the positions: per NED axis k the state (p, v) and its
+  // covariance [P00 P01 P11]; t_ of the last fix (nullopt: not started).
+  std::optional<double> position_t_;
+  Vec3 position_ = Vec3::Zero();
+  Vec3 velocity_ = Vec3::Zero();
+  Eigen::Matrix<double, 3, 3> position_P_ = Eigen::Matrix<double, 3, 3>::Zero();  // rows: axes
+  Vec3 filter_position(double t, const Vec3& p_ned, const Vec3& sigma);
 };
 
 }  // namespace liotrack
