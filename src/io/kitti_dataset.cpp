@@ -63,6 +63,19 @@ void check_classes(const std::vector<std::string>& classes) {
 
 }  // namespace
 
+std::string kitti_raw_drive(const std::string& sequence) {
+  // Each tracking sequence is its whole raw drive (frame i = raw frame i); README of the data.
+  static const std::pair<const char*, const char*> kDrives[] = {
+      {"0000", "2011_09_26/2011_09_26_drive_0005_sync"}, {"0002", "2011_09_26/2011_09_26_drive_0011_sync"},
+      {"0003", "2011_09_26/2011_09_26_drive_0013_sync"}, {"0004", "2011_09_26/2011_09_26_drive_0014_sync"},
+      {"0005", "2011_09_26/2011_09_26_drive_0015_sync"}, {"0007", "2011_09_26/2011_09_26_drive_0022_sync"},
+      {"0009", "2011_09_26/2011_09_26_drive_0036_sync"}, {"0011", "2011_09_26/2011_09_26_drive_0059_sync"},
+      {"0017", "2011_09_28/2011_09_28_drive_0043_sync"}, {"0020", "2011_10_03/2011_10_03_drive_0047_sync"}};
+  for (const auto& [seq, drive] : kDrives)
+    if (sequence == seq) return drive;
+  return {};
+}
+
 void KittiDatasetConfig::validate() const {
   require(!split.empty(), "split", "must name a folder (training|testing)");
   check_classes(classes);
@@ -123,6 +136,25 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   if (config_.max_frames > 0) n = std::min(n, config_.max_frames);
   info_.num_frames = n;
   if (n == 0) throw InputError(split.string(), "sequence " + sequence + " has no OXTS, sweeps or labels");
+  if (config_.timestamps == KittiTimestamps::Raw) {
+    const std::string drive = kitti_raw_drive(sequence);
+    const fs::path ts = root / "raw" / drive / "oxts" / "timestamps.txt";
+    if (!drive.empty() && is_file(ts)) {
+      const auto t = read_kitti_timestamps(ts);
+      if (t.size() < n) {
+        throw InputError(ts.string(), "has " + std::to_string(t.size()) + " stamps for " + std::to_string(n) +
+                                          " frames of sequence " + sequence);
+      }
+      for (std::size_t i = 0; i < n; ++i) stamps_.push_back(t[i].seconds_since(t[0]));
+      for (std::size_t i = 1; i < n; ++i) {
+        if (!(stamps_[i] > stamps_[i - 1])) throw InputError(ts.string(), i + 1, "stamps must increase");
+      }
+      return;
+    }
+    warn(warnings_, info_.name + ": no raw drive for the timestamps (" + ts.string() + "); frame i is stamped i * " +
+                        std::to_string(config_.frame_period) + " s");
+    return;
+  }
   warn(warnings_, info_.name + ": the KITTI tracking layout has no timestamps; frame i is stamped i * " +
                       std::to_string(config_.frame_period) + " s");
 }
@@ -134,7 +166,7 @@ Frame KittiTrackingDataset::frame(std::size_t i) const {
   }
   Frame f;
   f.index = i;
-  f.stamp = static_cast<double>(i) * config_.frame_period;
+  f.stamp = stamps_.empty() ? static_cast<double>(i) * config_.frame_period : stamps_[i];
   if (info_.has_lidar) {
     f.cloud = load_sweep(velodyne_dir_ / numbered(i, 6, ".bin"), config_.drop_origin_points,
                          config_.derive_point_time, config_.sweep, warnings_);

@@ -278,5 +278,133 @@ TEST(KittiRawDataset, GapsAreReported) {
   EXPECT_THROW((void)KittiRawDataset(dir, cfg), InputError);  // count mismatch
 }
 
+namespace frame_change {
+
+// Tr_imu_to_velo = [Rx(90 deg) | (-1, 0.5, 0.3)]: a rotation that maps a yaw rate in the IMU
+// frame (0, 0, w) to (0, -w, 0) in the LiDAR frame, so a missing or inverted change of frame
+// shows.
+void write_rotating_sequence(const fs::path& root) {
+  const auto tr = root / "training";
+  testing::write_file(tr / "calib" / "0001.txt",
+                      "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
+                      "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
+                      "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 0 -1 0.5 0 1 0 0.3\n");
+  // The car turns in place at 0.5 rad/s (yaw 0.05 rad a frame), level, body rate (0, 0, 0.5).
+  std::string oxts;
+  for (int i = 0; i < 5; ++i) {
+    oxts += "49 8.4 100 0 0 " + std::to_string(0.05 * i) +
+            " 0 0 0 0 0 0 0 9.81 0 0 9.81 0 0 0.5 0 0 0.5 0.5 0.1 4 9 4 4 0\n";
+  }
+  testing::write_file(tr / "oxts" / "0001.txt", oxts);
+}
+
+}  // namespace frame_change
+
+TEST(KittiTrackingDataset, ImuSamplesStayInTheImuFrameAndTheCalibrationMovesThemToTheLidar) {
+  const auto root = testing::temp_dir();
+  frame_change::write_rotating_sequence(root);
+  const KittiTrackingDataset ds(root, "0001");
+  ASSERT_EQ(ds.size(), 5u);
+  const SE3& T_lidar_imu = ds.calibration().T_lidar_imu;
+  const Mat3 Rx90 = (Mat3() << 1, 0, 0, 0, 0, -1, 0, 1, 0).finished();
+  EXPECT_LT((T_lidar_imu.rotation() - Rx90).norm(), 1e-12);
+  EXPECT_LT((T_lidar_imu.translation() - Vec3(-1.0, 0.5, 0.3)).norm(), 1e-12);
+  for (std::size_t i = 0; i + 1 < ds.size(); ++i) {
+    const Frame a = ds.frame(i);
+    const Frame b = ds.frame(i + 1);
+    // The sample is the IMU's own measurement (the odometry applies T_lidar_imu itself).
+    ASSERT_EQ(a.imu.size(), 1u);
+    EXPECT_LT((a.imu[0].gyro - Vec3(0.0, 0.0, 0.5)).norm(), 1e-12);
+    EXPECT_LT((a.imu[0].acc - Vec3(0.0, 0.0, 9.81)).norm(), 1e-12);
+    // The LiDAR's rotation between the ground-truth poses is the gyro's, moved by R_lidar_imu:
+    // by hand Rx(90) (0, 0, 0.05) = (0, -0.05, 0).
+    const Vec3 theta_lidar = SO3::from_matrix(a.T_world_lidar_gt->rotation().transpose() * b.T_world_lidar_gt->rotation()).log();
+    EXPECT_LT((theta_lidar - Vec3(0.0, -0.05, 0.0)).norm(), 1e-9);
+    EXPECT_LT((theta_lidar - T_lidar_imu.rotation() * a.imu[0].gyro * 0.1).norm(), 1e-9);
+    // The LiDAR origin seen from the IMU: -R^T t = (1, -0.3, 0.5) by hand, at every pose.
+    const Vec3 p = ds.imu_poses()[i].inverse() * a.T_world_lidar_gt->translation();
+    EXPECT_LT((p - Vec3(1.0, -0.3, 0.5)).norm(), 1e-9);
+  }
+}
+
+TEST(KittiRawDatasetReal, GyroMovedToTheLidarFrameMatchesTheLidarPoses) {
+  // Real data: the LiDAR rotation between consecutive ground-truth poses (OXTS attitude moved to
+  // the LiDAR) against the gyro (trapezoid over the packet stamps) moved with R_lidar_imu, left in
+  // the IMU frame, and moved the wrong way (R_imu_lidar). Tr_imu_to_velo of 0000 rotates by
+  // 0.85 deg about x: the right change of frame must fit best.
+  LIOTRACK_REQUIRE_KITTI(kitti);
+  KittiRawConfig cfg;
+  cfg.calib_file = (kitti / "training" / "calib" / "0000.txt").string();
+  const KittiRawDataset raw(kitti / "raw" / "2011_09_26" / "2011_09_26_drive_0005_sync", cfg);
+  const Mat3 R_li = raw.calibration().T_lidar_imu.rotation();
+  double sq_right = 0.0, sq_none = 0.0, sq_wrong = 0.0;
+  std::size_t n = 0;
+  Frame a = raw.frame(0);
+  for (std::size_t i = 1; i < raw.size(); ++i) {
+    const Frame b = raw.frame(i);
+    const Vec3 theta =
+        SO3::from_matrix(a.T_world_lidar_gt->rotation().transpose() * b.T_world_lidar_gt->rotation()).log();
+    const Vec3 g = 0.5 * (a.imu[0].gyro + b.imu[0].gyro) * (b.stamp - a.stamp);
+    sq_right += (theta - R_li * g).squaredNorm();
+    sq_none += (theta - g).squaredNorm();
+    sq_wrong += (theta - R_li.transpose() * g).squaredNorm();
+    ++n;
+    a = b;
+  }
+  const double deg = 180.0 / 3.141592653589793;
+  const double right = std::sqrt(sq_right / static_cast<double>(n)) * deg;
+  const double none = std::sqrt(sq_none / static_cast<double>(n)) * deg;
+  const double wrong = std::sqrt(sq_wrong / static_cast<double>(n)) * deg;
+  std::cout << "gyro vs LiDAR poses, RMS deg per frame: R_lidar_imu " << right << ", none " << none
+            << ", R_imu_lidar " << wrong << "\n";
+  EXPECT_LT(right, none);
+  EXPECT_LT(none, wrong);
+}
+
+TEST(KittiTrackingDatasetReal, RawTimestampsWhereTheDriveIsPresent) {
+  LIOTRACK_REQUIRE_KITTI(kitti);
+  KittiDatasetConfig cfg;
+  cfg.timestamps = KittiTimestamps::Raw;
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset ds(kitti, "0000", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_EQ(ds.frame(0).stamp, 0.0);
+  EXPECT_NEAR(ds.frame(1).stamp, 0.110132202, 1e-9);  // 13:04:32.459792166 - 13:04:32.349659964
+  const Frame f = ds.frame(1);
+  ASSERT_EQ(f.imu.size(), 1u);
+  EXPECT_EQ(f.imu[0].t, f.stamp);
+  // Sequence 0002's drive (0011) is not in the data folder: the period, with a warning.
+  warnings.clear();
+  const KittiTrackingDataset other(kitti, "0002", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("no raw drive"), std::string::npos) << warnings[0];
+  EXPECT_NEAR(other.frame(3).stamp, 0.3, 1e-12);
+  EXPECT_EQ(kitti_raw_drive("0017"), "2011_09_28/2011_09_28_drive_0043_sync");
+  EXPECT_EQ(kitti_raw_drive("0001"), "");
+}
+
+TEST(KittiTrackingDataset, RawTimestampsTooFewIsAnError) {
+  const auto root = testing::temp_dir();
+  frame_change::write_rotating_sequence(root);  // 5 OXTS packets, sequence 0001 (no known drive)
+  KittiDatasetConfig cfg;
+  cfg.timestamps = KittiTimestamps::Raw;
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset ds(root, "0001", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_EQ(warnings.size(), 1u);
+  // 0000 with a raw drive of 2 stamps for its 5 frames.
+  const auto tr = root / "training";
+  fs::copy_file(tr / "calib" / "0001.txt", tr / "calib" / "0000.txt");
+  fs::copy_file(tr / "oxts" / "0001.txt", tr / "oxts" / "0000.txt");
+  const fs::path ts = root / "raw" / "2011_09_26" / "2011_09_26_drive_0005_sync" / "oxts" / "timestamps.txt";
+  testing::write_file(ts, "2011-09-26 13:04:32.349659964\n2011-09-26 13:04:32.459792166\n");
+  try {
+    (void)KittiTrackingDataset(root, "0000", cfg);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("timestamps.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("2 stamps for 5 frames"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace liotrack

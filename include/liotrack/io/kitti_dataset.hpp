@@ -25,6 +25,13 @@ enum class KittiDetectionSource : std::uint8_t { None, PointRcnn };
 inline constexpr EnumNames<KittiDetectionSource, 2> kKittiDetectionSourceNames{
     {{KittiDetectionSource::None, "none"}, {KittiDetectionSource::PointRcnn, "pointrcnn"}}};
 
+/// Frame stamps of the tracking layout, which has none: i * frame_period, or the packet stamps
+/// of the sequence's raw drive (<root>/raw/<date>/<drive>_sync/oxts/timestamps.txt, the
+/// sequence-to-drive table of the data README) when that folder exists (else the period, warned).
+enum class KittiTimestamps : std::uint8_t { Period, Raw };
+inline constexpr EnumNames<KittiTimestamps, 2> kKittiTimestampsNames{
+    {{KittiTimestamps::Period, "period"}, {KittiTimestamps::Raw, "raw"}}};
+
 struct KittiDatasetConfig {
   std::string split = "training";                     ///< folder under the tracking root
   KittiDetectionSource detections = KittiDetectionSource::None;
@@ -34,6 +41,7 @@ struct KittiDatasetConfig {
   bool drop_origin_points = true;  ///< drop the all-zero records (one ends every KITTI sweep)
   std::size_t max_frames = 0;      ///< 0 = all
   double frame_period = 0.1;       ///< s, stamp spacing (the tracking layout has no timestamps)
+  KittiTimestamps timestamps = KittiTimestamps::Period;  ///< raw: the raw drive's OXTS stamps when present
   KittiSweepConfig sweep;
 
   template <class V>
@@ -45,6 +53,7 @@ struct KittiDatasetConfig {
     v("drop_origin_points", drop_origin_points, "drop points at the origin");
     v("max_frames", max_frames, "frames to use, 0 = all");
     v("frame_period", frame_period, "s, spacing of the frame stamps");
+    v("timestamps", timestamps, "period|raw (the raw drive's OXTS stamps when present)", kKittiTimestampsNames);
     v("sweep", sweep, "scan pattern for the derived time");
   }
   void validate() const;
@@ -77,9 +86,14 @@ class KittiTrackingDataset : public Dataset {
   std::filesystem::path velodyne_dir_;
   std::vector<OxtsPacket> oxts_;
   std::vector<SE3> T_world_imu_;
+  std::vector<double> stamps_;  ///< raw stamps (timestamps = raw), else empty
   std::vector<std::vector<Object3D>> labels_;
   std::vector<std::vector<Object3D>> detections_;
 };
+
+/// The KITTI raw sync drive of a tracking sequence (data README), e.g. "0000" ->
+/// "2011_09_26/2011_09_26_drive_0005_sync"; "" for a sequence without a known drive.
+[[nodiscard]] std::string kitti_raw_drive(const std::string& sequence);
 
 struct KittiRawConfig {
   std::string calib_file;    ///< a calibration in the tracking/object layout (required)
