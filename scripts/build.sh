@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures (first time only) and builds liotrack in Release into build/.
 # Warnings are errors, as in CI. Extra arguments go to the first cmake configure.
+# LIOTRACK_BUILD_TARGETS="a b" builds only those targets (default: everything).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${LIOTRACK_BUILD_DIR:-build}"
@@ -12,11 +13,13 @@ if [ ! -f "$build_dir/build.ninja" ]; then
     "${launcher[@]}" "$@" >"$build_dir/configure.log" 2>&1 || {
       cat "$build_dir/configure.log" >&2; exit 1; }
 fi
+targets=()
+for t in ${LIOTRACK_BUILD_TARGETS:-}; do targets+=(--target "$t"); done
 if [ -t 1 ]; then
-  exec cmake --build "$build_dir"
+  exec cmake --build "$build_dir" ${targets[@]+"${targets[@]}"}
 fi
 # In a pipe (CI): only warnings, errors and the final line, not one line per object file.
 set +e
-cmake --build "$build_dir" 2>&1 | grep -vE '^\[[0-9]+/[0-9]+\] (Building|Linking|Automatic|Generating)'
+cmake --build "$build_dir" ${targets[@]+"${targets[@]}"} 2>&1 | grep -vE '^\[[0-9]+/[0-9]+\] (Building|Linking|Automatic|Generating)'
 status=${PIPESTATUS[0]}
 exit "$status"

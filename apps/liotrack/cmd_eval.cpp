@@ -229,6 +229,7 @@ void register_eval(CLI::App& app) {
   cmd->require_subcommand(1);
   register_eval_traj(*cmd);
   register_eval_mot(*cmd);
+  register_eval_kitti(*cmd);
 }
 
 }  // namespace liotrack::cli

@@ -11,6 +11,9 @@
 #include "liotrack/report/process_stats.hpp"
 #include "liotrack/report/report_writer.hpp"
 #include "liotrack/tracking/tracker.hpp"
+#ifdef LIOTRACK_HAVE_ROSBAG
+#include "liotrack/rosbag/rosbag_dataset.hpp"
+#endif
 #include "progress.hpp"
 #include "run_input.hpp"
 #include "run_output.hpp"
@@ -25,14 +28,15 @@ void register_run(CLI::App& app) {
     std::string detections = "auto";
     std::string preset = "auto";
     bool no_report = false;
+    std::string out_bag;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("run", "LiDAR(-inertial) odometry and multi-object tracking on a data set");
   add_input_options(*cmd, o->input);
   cmd->add_option("--out", o->out, "output folder")->required();
   cmd->add_option("--detections", o->detections,
-                  "objects to track: auto (the data set's 3D detections, else none), dataset, classical "
-                  "(the model-free LiDAR detector), none")
+                  "objects to track: auto (the data set's 3D detections, else the classical detector), dataset, "
+                  "classical (the model-free LiDAR detector), none")
       ->check(CLI::IsMember({"auto", "dataset", "classical", "none"}))
       ->capture_default_str();
   cmd->add_option("--odometry-preset", o->preset,
@@ -41,6 +45,9 @@ void register_run(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "default", "kitti"}))
       ->capture_default_str();
   cmd->add_flag("--no-report", o->no_report, "skip the HTML report");
+  cmd->add_option("--out-bag", o->out_bag,
+                  "also write the results as a ROS 1 bag: odometry, path, de-skewed sweeps, map, tracks, tf "
+                  "(topics: out_bag.*)");
   add_common_options(*cmd, o->common);
   add_config_help<RunConfig>(*cmd);
   cmd->callback([o] {
@@ -63,8 +70,27 @@ void register_run(CLI::App& app) {
     ro.name = input_name(o->input);
     ro.out = o->out;
     ro.detections = o->detections;
+    if (o->detections == "auto" && !dataset->info().has_detections) {
+      // No detections in the data (a user's bag, KITTI without PointRCNN files): the model-free
+      // detector, with the tracker defaults for its scores (and the user's --config/--set again
+      // on top of them).
+      ro.detections = "classical";
+      RunConfig with_classical = cfg;
+      with_classical.tracking = classical_tracker_config();
+      load_config(with_classical, o->common.config_files, o->common.sets);
+      cfg.tracking = with_classical.tracking;
+      spdlog::info("run: the data set has no 3D detections; tracking objects of the classical detector");
+    }
     ro.report = !o->no_report;
     ro.verbose = o->common.verbose;
+    ro.out_bag = o->out_bag;
+#ifdef LIOTRACK_HAVE_ROSBAG
+    // Results in the input bag's LiDAR frame, so that both bags display together.
+    if (const auto* in_bag = dynamic_cast<const RosbagDataset*>(dataset.get());
+        in_bag && cfg.out_bag.lidar_frame == RosbagOutputConfig{}.lidar_frame) {
+      cfg.out_bag.lidar_frame = in_bag->lidar_frame_id();
+    }
+#endif
     const RunOutcome r = execute_run(*dataset, cfg, ro, warnings);
     std::fputs(r.summary.c_str(), stdout);
   });

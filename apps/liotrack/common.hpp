@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "config_binding.hpp"
+#include "configs.hpp"
 #include "liotrack/core/warnings.hpp"
 
 namespace liotrack::cli {
@@ -34,9 +35,15 @@ WarningSink log_warnings(const std::string& source);
 std::string command_line();
 void set_command_line(int argc, char** argv);
 
-/// Appends the subcommand's configuration keys with their defaults and units to its --help.
+/// Appends the subcommand's configuration keys with their defaults and units to its --help and
+/// registers them for `liotrack config <command>`.
 template <class C>
 void add_config_help(CLI::App& cmd) {
+  std::string name = cmd.get_name();
+  for (const CLI::App* p = cmd.get_parent(); p != nullptr && p->get_parent() != nullptr; p = p->get_parent()) {
+    name = p->get_name() + " " + name;
+  }
+  register_config_section(name, [] { return dump_yaml(C{}); });
   cmd.footer([] {
     std::string yaml = dump_yaml(C{});
     std::string out =

@@ -21,10 +21,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "liotrack " LIOTRACK_VERSION " (" LIOTRACK_GIT_DESCRIBE ")");
   app.require_subcommand(1);
   app.fallthrough(false);
+  cli::register_demo(app);
   cli::register_sim(app);
   cli::register_run(app);
+  cli::register_bag(app);
   cli::register_eval(app);
   cli::register_track(app);
+  cli::register_fuse(app);
+  cli::register_calib(app);
   cli::register_config(app);
 
   try {

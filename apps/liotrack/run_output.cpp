@@ -91,7 +91,9 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   }
   const bool tracking = use_dataset_detections || use_classical;
 
-  LioOdometry odometry(config.odometry, dataset.calibration(), warnings);
+  OdometryConfig odometry_config = config.odometry;
+  if (!opts.out_bag.empty()) odometry_config.output_deskewed = true;  // the bag's sweep topic
+  LioOdometry odometry(odometry_config, dataset.calibration(), warnings);
   std::optional<Tracker> tracker;
   if (tracking) tracker.emplace(config.tracking, warnings);
   std::optional<ClassicalDetector> detector;
@@ -105,12 +107,22 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   track_input.poses_source = "odometry";
   TrackRun track_run;
   track_run.world_frame = true;
-  Trajectory gt;
-  std::optional<SE3> T_est_gt;  // moves ground-truth poses into the estimate's world
+  Trajectory gt_raw;  // T_gtworld_lidar of the frames that have it
   std::vector<std::vector<std::pair<std::string, double>>> timing_rows;
   report::TimingLog timing;
   std::vector<double> sweep_seconds;
   std::size_t lio_sweeps = 0;
+
+#ifdef LIOTRACK_HAVE_ROSBAG
+  // The results bag: base = the IMU when the data has one (the odometry's body), else the LiDAR.
+  std::unique_ptr<RosbagOutput> bag;
+  if (!opts.out_bag.empty()) {
+    const SE3 T_base_lidar = info.has_imu ? dataset.calibration().T_lidar_imu.inverse() : SE3();
+    bag = std::make_unique<RosbagOutput>(opts.out_bag, config.out_bag, T_base_lidar);
+  }
+#else
+  if (!opts.out_bag.empty()) throw ConfigError("--out-bag", "this build has no ROS bag support (libroslz4-dev was not found)");
+#endif
 
   Progress progress("run " + opts.name, n, opts.verbose);
   for (std::size_t i = 0; i < n; ++i) {
@@ -153,16 +165,33 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     sweep_seconds.push_back(total);
     for (const auto& [name, v] : row) timing.add(i, name, v);
     timing_rows.push_back(std::move(row));
+#ifdef LIOTRACK_HAVE_ROSBAG
+    if (bag) {
+      bag->write_pose(frame.stamp, step.T_world_lidar, step.velocity);
+      if (step.deskewed) bag->write_sweep(frame.stamp, *step.deskewed);
+      if (tracking) bag->write_tracks(frame.stamp, track_run.tracks_world.back());
+    }
+#endif
     track_input.stamps.push_back(frame.stamp);
     track_input.T_world_lidar.emplace_back(step.T_world_lidar);
-    if (frame.T_world_lidar_gt) {
-      if (!T_est_gt) T_est_gt = step.T_world_lidar * frame.T_world_lidar_gt->inverse();
-      if (gt.empty() || frame.stamp > gt.poses().back().t) gt.push_back(frame.stamp, *T_est_gt * *frame.T_world_lidar_gt);
+    if (frame.T_world_lidar_gt && (gt_raw.empty() || frame.stamp > gt_raw.poses().back().t)) {
+      gt_raw.push_back(frame.stamp, *frame.T_world_lidar_gt);
     }
     progress.update(i + 1);
   }
   progress.finish();
   out.estimate = odometry.trajectory();
+  // The ground truth in the estimate's world, anchored at the first pose of the final (smoothed)
+  // trajectory: the window may have moved that pose since process() first reported it.
+  Trajectory gt;
+  if (!gt_raw.empty() && !out.estimate.empty()) {
+    const auto anchor = std::find_if(out.estimate.begin(), out.estimate.end(),
+                                     [&](const StampedPose& p) { return p.t >= gt_raw[0].t - 1e-6; });
+    if (anchor != out.estimate.end()) {
+      const SE3 T_est_gt = anchor->T_world_body * gt_raw[0].T_world_body.inverse();
+      for (const StampedPose& p : gt_raw) gt.push_back(p.t, T_est_gt * p.T_world_body);
+    }
+  }
 
   // Files.
   write_tum(opts.out / "trajectory.tum", out.estimate);
@@ -175,6 +204,12 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   write_timing_csv(opts.out / "timing.csv", timing_rows);
   const PointCloud map = odometry.map_cloud();
   write_pcd(opts.out / "map.pcd", map);
+#ifdef LIOTRACK_HAVE_ROSBAG
+  if (bag) {
+    if (!out.estimate.empty()) bag->write_map(out.estimate.poses().back().t, map);
+    bag->close();
+  }
+#endif
 
   FlatMetrics& m = out.metrics;
   m.push_back({"frames", static_cast<double>(n)});
@@ -191,7 +226,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
                 out.median_sweep_ms, 1e3 * quantile(sweep_seconds, 0.95));
   summary += line;
 
-  report::RunReport rep;
+  report::RunReport& rep = out.report;
   rep.title = opts.title.empty() ? "liotrack run " + opts.name : opts.title;
   rep.command_line = command_line();
   rep.config_yaml = dump_yaml(config);
@@ -210,6 +245,12 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     const KittiOdometryResult kitti = evaluate_kitti_odometry(gt, out.estimate, config.kitti_odometry);
     const EndDriftResult drift = evaluate_end_drift(gt, out.estimate);
     flatten(*out.ape, "ape", m);
+    // Also without alignment (the ground truth is anchored at the first pose): on a near-straight
+    // path the SE(3) fit of the positions leaves the roll about the path axis to noise, which
+    // shows as a constant rotation error; this one does not have that problem.
+    ApeConfig origin_cfg;
+    origin_cfg.alignment = Alignment::None;
+    flatten(evaluate_ape(gt, out.estimate, origin_cfg), "ape_origin", m);
     flatten(*out.rpe, "rpe", m);
     flatten(kitti, "kitti", m);
     flatten(drift, "end_drift", m);

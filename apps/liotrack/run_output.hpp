@@ -10,7 +10,11 @@
 #include "liotrack/detection/classical_detector.hpp"
 #include "liotrack/eval/flat_metrics.hpp"
 #include "liotrack/odometry/odometry_config.hpp"
+#include "liotrack/report/run_data.hpp"
 #include "liotrack/tracking/tracker_config.hpp"
+#ifdef LIOTRACK_HAVE_ROSBAG
+#include "liotrack/rosbag/rosbag_output.hpp"
+#endif
 #include "run_input.hpp"
 #include "track_eval.hpp"
 
@@ -26,6 +30,9 @@ struct RunConfig {
   ClassicalDetectorConfig detector = classical_detector_preset("urban");
   TrackEvalConfig tracking_eval;
   KittiOdometryConfig kitti_odometry;  ///< segment lengths of the KITTI odometry error
+#ifdef LIOTRACK_HAVE_ROSBAG
+  RosbagOutputConfig out_bag;          ///< topics and frames of --out-bag
+#endif
 
   template <class V>
   void fields(V& v) {
@@ -35,6 +42,9 @@ struct RunConfig {
     v("detector", detector, "model-free LiDAR detector (--detections classical)");
     v("tracking_eval", tracking_eval, "MOT evaluation against labels");
     v("kitti_odometry", kitti_odometry, "KITTI odometry error segments");
+#ifdef LIOTRACK_HAVE_ROSBAG
+    v("out_bag", out_bag, "the results bag of --out-bag (RViz, Foxglove Studio)");
+#endif
   }
   void validate() const {
     input.validate();
@@ -43,6 +53,9 @@ struct RunConfig {
     detector.validate();
     tracking_eval.validate();
     kitti_odometry.validate();
+#ifdef LIOTRACK_HAVE_ROSBAG
+    out_bag.validate();
+#endif
   }
 };
 
@@ -56,6 +69,7 @@ struct RunOptions {
   bool report = true;
   bool verbose = false;            ///< progress lines in pipes
   std::string title;               ///< report title ("" = "liotrack run <name>")
+  std::filesystem::path out_bag;   ///< results as a ROS 1 bag ("" = none; needs the rosbag module)
 };
 
 struct RunOutcome {
@@ -68,6 +82,7 @@ struct RunOutcome {
   FlatMetrics metrics;                       ///< every number, also written to metrics.json
   double median_sweep_ms = 0.0;              ///< odometry + detection + tracking, per sweep
   std::string summary;                       ///< the text printed at the end
+  report::RunReport report;                  ///< what report/ shows (written when opts.report)
 };
 
 /// Runs everything and writes into opts.out: trajectory.tum, trajectory_kitti.txt + times.txt,
