@@ -4,6 +4,8 @@
 #include <cmath>
 #include <deque>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "liotrack/cloud/voxel_downsample.hpp"
 #include "liotrack/core/stopwatch.hpp"
@@ -64,6 +66,7 @@ struct LioOdometry::Impl {
   ImuBuffer imu;
   Trajectory trajectory;
   WindowHook hook;
+  PointFilter point_filter;
 
   Phase phase = Phase::LidarOnly;
   std::deque<WindowState> window;
@@ -395,6 +398,35 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     raw_points = sweep.points;
     motion.apply(sweep.points, times);
   }
+  if (point_filter) {
+    // Points of other components' choosing (dynamic objects) leave before registration and
+    // map insertion.
+    const std::vector<std::uint8_t> keep_flags = point_filter(sweep, f.stamp, T_pred_wl);
+    if (!keep_flags.empty()) {
+      if (keep_flags.size() != sweep.size()) {
+        throw std::logic_error("LioOdometry: the point filter returned " + std::to_string(keep_flags.size()) +
+                               " flags for " + std::to_string(sweep.size()) + " points");
+      }
+      std::vector<std::size_t> kept;
+      kept.reserve(sweep.size());
+      for (std::size_t i = 0; i < sweep.size(); ++i) {
+        if (keep_flags[i] != 0) kept.push_back(i);
+      }
+      if (kept.size() != sweep.size()) {
+        out.num_filtered_points = sweep.size() - kept.size();
+        sweep = sweep.select(kept);
+        const auto pick = [&kept](auto& v) {
+          if (v.empty()) return;
+          std::remove_reference_t<decltype(v)> w;
+          w.reserve(kept.size());
+          for (std::size_t i : kept) w.push_back(v[i]);
+          v = std::move(w);
+        };
+        pick(times);
+        pick(raw_points);
+      }
+    }
+  }
   out.timing.deskew = lap.lap();
 
   // 5. Downsample (KISS-ICP: a finer grid for the map, a coarser one for registration). The
@@ -707,6 +739,7 @@ Vec3 LioOdometry::gravity_world() const { return impl_->gravity; }
 Smoother& LioOdometry::smoother() { return impl_->smoother; }
 const OdometryConfig& LioOdometry::config() const { return impl_->cfg; }
 void LioOdometry::set_window_hook(WindowHook hook) { impl_->hook = std::move(hook); }
+void LioOdometry::set_point_filter(PointFilter filter) { impl_->point_filter = std::move(filter); }
 
 Trajectory run_odometry(const Dataset& dataset, const OdometryConfig& config, const WarningSink& warnings,
                         std::vector<OdometryStep>* steps) {

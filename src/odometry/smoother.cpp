@@ -382,7 +382,8 @@ SolveSummary Smoother::solve() {
     return summary;
   }
   ceres::Solver::Options options;
-  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  options.linear_solver_type =
+      m.config.linear_solver == LinearSolver::Sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_NORMAL_CHOLESKY;
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.max_num_iterations = m.config.max_iterations;
   options.max_solver_time_in_seconds = m.config.max_solver_time;

@@ -52,6 +52,7 @@ struct OdometryStep {
   OdometryStatus status = OdometryStatus::Tracking;
   OdometryTiming timing;
   std::size_t num_points = 0;        ///< after the range filter
+  std::size_t num_filtered_points = 0;  ///< removed by the point filter (set_point_filter)
   std::size_t num_registration_points = 0;
   std::size_t num_correspondences = 0;
   double registration_rms = 0.0;     ///< m
@@ -90,6 +91,14 @@ class LioOdometry {
   /// states are marginalised when they leave the window (their factors go into the prior).
   using WindowHook = std::function<void(Smoother& smoother, std::size_t sweep_index)>;
   void set_window_hook(WindowHook hook);
+  /// Point filter, called once a sweep after range filtering and de-skew and before
+  /// downsampling, registration and map insertion, with the sweep (LiDAR frame at the stamp,
+  /// every field of the input; `time` relative to the stamp when the input has it), the stamp
+  /// and the predicted T_world_lidar. Returns one flag per point (non-zero = keep) or an empty
+  /// vector (keep all); a vector of another length throws std::logic_error.
+  using PointFilter = std::function<std::vector<std::uint8_t>(const PointCloud& sweep, double stamp,
+                                                              const SE3& T_world_lidar_predicted)>;
+  void set_point_filter(PointFilter filter);
   /// Name of a state block of sweep k: "x<k>/pose", "x<k>/vel", "x<k>/bias", "x<k>/twist".
   [[nodiscard]] static std::string state_block(std::size_t k, const char* part);
   [[nodiscard]] const OdometryConfig& config() const;

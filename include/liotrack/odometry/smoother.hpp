@@ -22,12 +22,19 @@
 
 namespace liotrack {
 
+/// How the normal equations are solved: dense Cholesky (small windows: the odometry alone) or
+/// sparse Cholesky (SuiteSparse/Eigen; windows with many object states, seed 000 Eq. 18).
+enum class LinearSolver : std::uint8_t { Dense, Sparse };
+inline constexpr EnumNames<LinearSolver, 2> kLinearSolverNames{
+    {{LinearSolver::Dense, "dense"}, {LinearSolver::Sparse, "sparse"}}};
+
 struct SmootherConfig {
   int max_iterations = 10;       ///< Levenberg-Marquardt iterations per solve
   double max_solver_time = 0.1;  ///< s, wall-clock cap per solve
   int num_threads = 1;           ///< Ceres threads (Jacobian evaluation)
   double function_tolerance = 1e-6;  ///< relative cost change that ends a solve
   double parameter_tolerance = 1e-8; ///< relative step size that ends a solve
+  LinearSolver linear_solver = LinearSolver::Dense;
 
   template <class V>
   void fields(V& v) {
@@ -36,6 +43,7 @@ struct SmootherConfig {
     v("num_threads", num_threads, "threads of the solver");
     v("function_tolerance", function_tolerance, "relative cost change that ends a solve");
     v("parameter_tolerance", parameter_tolerance, "relative step that ends a solve");
+    v("linear_solver", linear_solver, "dense|sparse normal equations", kLinearSolverNames);
   }
   void validate() const;
 };

@@ -1,0 +1,99 @@
+#pragma once
+// Dynamic-point removal with the objects' spatial-temporal corridors (seed 000, Sec. III-C,
+// Eq. 14): T = {T_world_obj^i, BBox_i, t_i}. Once a track has been in motion for more
+// than k updates, points inside its boxes (grown by a margin) at the points' own capture times
+// are removed:
+//   online   per sweep, before registration and map insertion: the boxes of the moving tracks
+//            predicted to each point's time with the CLAV model (Eq. 1);
+//   offline  over the finished map: the box at a point's time interpolated along the whole
+//            corridor, which also covers the times the object stood still, before and after
+//            it moved (stop-and-go at a junction, the paper's Fig. 4); beyond the corridor's
+//            ends (before the track was born, after it was lost) the end box moves on with the
+//            end segment's velocity (Eq. 1) for max_extrapolation s. Online filtering cannot
+//            remove a stop that came before the track was known to move.
+// "In motion" is the corridor's own test (ESKF speed above moving_speed), not the tracker's
+// fast/slow class: pedestrians rarely exceed the fast threshold (2 m/s) but do move.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "liotrack/core/config.hpp"
+#include "liotrack/geometry/point_cloud.hpp"
+#include "liotrack/tracking/track.hpp"
+
+namespace liotrack {
+
+struct CorridorConfig {
+  bool online = true;          ///< filter every sweep before registration
+  bool offline = true;         ///< filter the finished map
+  int k_steps = 3;             ///< a track is dynamic once it moved at more than k updates
+  double moving_speed = 0.5;   ///< m/s, an update counts as "in motion" above this ESKF speed
+  double margin = 0.5;         ///< m, boxes grow by this on every side
+  double time_margin = 0.1;    ///< s, boxes also grow by |v| times this along their axes
+  double max_coast = 0.5;      ///< s, online: tracks not updated for longer are not used
+  double max_extrapolation = 1.0;   ///< s, offline: a corridor reaches this far before/after its ends (CLAV)
+  double max_gap = 1.0;        ///< s, offline: longer gaps between corridor points are not bridged
+
+  template <class V>
+  void fields(V& v) {
+    v("online", online, "remove dynamic points before registration");
+    v("offline", offline, "remove dynamic points from the finished map");
+    v("k_steps", k_steps, "updates in motion before a track's points are removed");
+    v("moving_speed", moving_speed, "m/s, speed from which an update counts as in motion");
+    v("margin", margin, "m, box growth on every side");
+    v("time_margin", time_margin, "s, box growth by |velocity| times this (detection timing)");
+    v("max_coast", max_coast, "s, online: age of the last update of a track used");
+    v("max_extrapolation", max_extrapolation, "s, offline: reach beyond the corridor's ends");
+    v("max_gap", max_gap, "s, offline: longest gap bridged by interpolation");
+  }
+  void validate() const;
+};
+
+/// A moving track's state for the online filter: its pose at t, body velocity xi (Eq. 2) and size.
+struct MovingObject {
+  int id = -1;
+  SE3 T_world_obj;
+  Vec6 xi = Vec6::Zero();
+  Vec3 size = Vec3::Ones();  ///< m (l, w, h)
+  double t = 0.0;            ///< s
+};
+
+/// The corridor of one track (Eq. 14), time-ordered, and at how many updates it was in motion
+/// (ESKF speed > CorridorConfig::moving_speed).
+struct ObjectCorridor {
+  int id = -1;
+  ObjectClass cls = ObjectClass::Unknown;
+  std::vector<CorridorPoint> points;
+  int moving_updates = 0;
+};
+
+class CorridorFilter {
+ public:
+  /// Throws ConfigError for an invalid config.
+  explicit CorridorFilter(const CorridorConfig& config);
+
+  /// Online: flags (1 keep, 0 remove) for a sweep in the LiDAR frame at `stamp`, its points at
+  /// T_world_lidar; point i was captured at stamp + sweep.time[i] (at the stamp without times).
+  [[nodiscard]] std::vector<std::uint8_t> filter_sweep(const PointCloud& sweep, double stamp,
+                                                       const SE3& T_world_lidar,
+                                                       std::span<const MovingObject> objects) const;
+
+  /// Offline: flags (1 removed) for world points captured at `times` (s), from the corridors of
+  /// the tracks with more than k_steps moving updates. Throws std::invalid_argument when the
+  /// lengths differ.
+  [[nodiscard]] std::vector<std::uint8_t> filter_map(std::span<const Vec3> points_world,
+                                                     std::span<const double> times,
+                                                     std::span<const ObjectCorridor> corridors) const;
+
+  /// Whether a track with this many moving updates is dynamic (moving_updates > k_steps).
+  [[nodiscard]] bool dynamic(int moving_updates) const { return moving_updates > config_.k_steps; }
+  [[nodiscard]] const CorridorConfig& config() const { return config_; }
+  /// Growth of a box moving with body velocity xi: time_margin |v| per axis (m).
+  [[nodiscard]] Vec3 motion_margin(const Vec6& xi) const;
+
+ private:
+  CorridorConfig config_;
+};
+
+}  // namespace liotrack

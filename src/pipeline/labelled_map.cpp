@@ -1,0 +1,61 @@
+#include "liotrack/pipeline/labelled_map.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "liotrack/cloud/voxel_key.hpp"
+
+namespace liotrack {
+
+void LabelledMapConfig::validate() const {
+  require(std::isfinite(voxel) && voxel > 0.0, "voxel", "must be > 0 m");
+  require(max_points_per_voxel >= 1 && max_points_per_voxel <= 255, "max_points_per_voxel", "must be in [1, 255]");
+  require(std::isfinite(max_range) && max_range > 0.0, "max_range", "must be > 0 m");
+}
+
+struct LabelledMap::Grid {
+  std::unordered_map<VoxelKey, std::uint8_t, VoxelKeyHash> count;
+};
+
+LabelledMap::LabelledMap(const LabelledMapConfig& config) : config_(config), grid_(std::make_shared<Grid>()) {
+  config_.validate();
+}
+
+void LabelledMap::insert(const PointCloud& sweep, const std::vector<std::uint8_t>& removed_online,
+                         const SE3& T_world_lidar, double stamp, std::size_t frame) {
+  sweep.check_consistent();
+  if (!removed_online.empty() && removed_online.size() != sweep.size()) {
+    throw std::logic_error("LabelledMap::insert: " + std::to_string(removed_online.size()) + " flags for " +
+                           std::to_string(sweep.size()) + " points");
+  }
+  const double inv = 1.0 / config_.voxel;
+  const double r2 = config_.max_range * config_.max_range;
+  std::vector<std::size_t> keep;
+  std::vector<Vec3> world;
+  keep.reserve(sweep.size() / 4);
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    const Vec3& p = sweep.points[i];
+    if (!p.allFinite() || p.squaredNorm() > r2) continue;
+    const Vec3 q = T_world_lidar * p;
+    VoxelKey key;
+    if (!try_voxel_key(q, inv, key)) continue;
+    std::uint8_t& n = grid_->count[key];
+    if (n >= config_.max_points_per_voxel) continue;
+    ++n;
+    keep.push_back(i);
+    world.push_back(q);
+  }
+  PointCloud part = sweep.select(keep);
+  part.points = std::move(world);
+  for (std::size_t j = 0; j < keep.size(); ++j) {
+    const double dt = sweep.has_time() ? static_cast<double>(sweep.time[keep[j]]) : 0.0;
+    times_.push_back(stamp + dt);
+    frames_.push_back(static_cast<std::uint32_t>(frame));
+    removed_online_.push_back(removed_online.empty() ? 0 : removed_online[keep[j]]);
+  }
+  part.time.clear();
+  cloud_.append(part);
+}
+
+}  // namespace liotrack

@@ -1,0 +1,320 @@
+#include "liotrack/pipeline/lio_track.hpp"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+#include "liotrack/core/stopwatch.hpp"
+#include "liotrack/odometry/smoother.hpp"
+#include "liotrack/pipeline/object_window.hpp"
+#include "liotrack/tracking/association.hpp"
+#include "liotrack/tracking/tracker.hpp"
+
+namespace liotrack {
+
+void LioTrackConfig::validate() const {
+  odometry.validate();
+  tracker.validate();
+  detector.validate();
+  joint.validate();
+  corridor.validate();
+  map.validate();
+}
+
+namespace {
+
+Object3D with_pose(Object3D o, const SE3& T_world_obj, const Vec6& xi) {
+  o.box.center = T_world_obj.translation();
+  o.box.yaw = heading(T_world_obj.so3());
+  o.velocity = T_world_obj.so3() * Vec3(xi.head<3>());
+  return o;
+}
+
+Object3D to_lidar(Object3D o, const SE3& T_lidar_world) {
+  o.box = o.box.transformed(T_lidar_world);
+  o.velocity = T_lidar_world.so3() * o.velocity;
+  return o;
+}
+
+}  // namespace
+
+struct LioTrack::Impl {
+  LioTrackConfig cfg;
+  Calibration calib;
+  WarningSink sink;
+  LioOdometry odom;
+  Tracker tracker;
+  std::optional<ClassicalDetector> detector;
+  ObjectWindow window;
+  CorridorFilter corridor;
+  LabelledMap map;
+  std::map<int, ObjectCorridor> corridors;
+  std::vector<SE3> poses;  // final T_world_lidar of the processed sweeps (detector prediction)
+
+  // Per-sweep scratch filled by the hooks.
+  const Frame* frame = nullptr;
+  std::vector<Object3D> detections;
+  TrackerStep track_step;
+  bool tracked = false;
+  std::vector<int> coupled;
+  int num_objects = 0;
+  PointCloud sweep_copy;
+  std::vector<std::uint8_t> removed_copy;
+  bool have_sweep = false;
+  LioTrackTiming timing;
+
+  Impl(const LioTrackConfig& c, const Calibration& cal, WarningSink s)
+      : cfg(c), calib(cal), sink(std::move(s)), odom(odometry_config(c), cal, sink), tracker(c.tracker, sink),
+        window(c.joint, c.tracker.ndd, cal.T_lidar_imu), corridor(c.corridor), map(c.map) {
+    if (cfg.detections == DetectionSource::Classical) detector.emplace(cfg.detector);
+    odom.set_point_filter([this](const PointCloud& sweep, double stamp, const SE3& T_pred) {
+      return filter(sweep, stamp, T_pred);
+    });
+    odom.set_window_hook([this](Smoother& s, std::size_t k) { hook(s, k); });
+  }
+
+  static OdometryConfig odometry_config(const LioTrackConfig& c) {
+    OdometryConfig o = c.odometry;
+    if (c.joint.coupling != CouplingMode::None) o.smoother.linear_solver = LinearSolver::Sparse;
+    return o;
+  }
+
+  [[nodiscard]] bool tracking_on() const { return cfg.detections != DetectionSource::None; }
+
+  // The online corridor filter (Eq. 14) on the de-skewed sweep, before registration.
+  std::vector<std::uint8_t> filter(const PointCloud& sweep, double stamp, const SE3& T_pred) {
+    Stopwatch w;
+    std::vector<std::uint8_t> keep;
+    if (cfg.corridor.online && tracking_on()) {
+      std::vector<MovingObject> moving;
+      for (const Track& tr : tracker.tracks()) {
+        const auto c = corridors.find(tr.id);
+        if (c == corridors.end() || !corridor.dynamic(c->second.moving_updates) || !tr.eskf()) continue;
+        if (stamp - tr.t_update > cfg.corridor.max_coast) continue;
+        MovingObject m{tr.id, tr.eskf()->pose(), tr.eskf()->velocity(), tr.box().size, tr.t_predict};
+        const auto it = window.objects().find(tr.id);
+        if (it != window.objects().end() && !it->second.states.empty() &&
+            it->second.states.back().t >= tr.t_update) {
+          m.T_world_obj = it->second.states.back().T_world_obj;  // the optimised state
+          m.xi = it->second.states.back().xi;
+          m.t = it->second.states.back().t;
+        }
+        moving.push_back(m);
+      }
+      keep = corridor.filter_sweep(sweep, stamp, T_pred, moving);
+    }
+    if (cfg.map.enabled) {
+      sweep_copy = sweep;
+      removed_copy.assign(sweep.size(), 0);
+      for (std::size_t i = 0; i < keep.size(); ++i) removed_copy[i] = keep[i] ? 0 : 1;
+      have_sweep = true;
+    }
+    timing.corridor += w.elapsed();
+    return keep;
+  }
+
+  // The window hook: association at the registered pose, then the object states and factors.
+  void hook(Smoother& s, std::size_t k) {
+    if (cfg.joint.coupling == CouplingMode::None || !tracking_on()) return;
+    Stopwatch w;
+    const SE3 T_wl = s.pose(LioOdometry::state_block(k, "pose")) * window.body_lidar(s, k);
+    track_step = tracker.update(frame->stamp, detections, T_wl);
+    tracked = true;
+    timing.tracking += w.lap();
+    coupled = window.add_sweep(s, k, frame->stamp, tracker.tracks(), track_step, detections);
+    num_objects = static_cast<int>(window.observed_at(k).size());
+    timing.joint += w.lap();
+  }
+
+  void record_corridors(const TrackerStep& step, std::size_t k) {
+    for (const int id : step.detection_track_ids) {
+      if (id < 0) continue;
+      for (const Track& tr : tracker.tracks()) {
+        if (tr.id != id) continue;
+        ObjectCorridor& c = corridors[id];
+        c.id = id;
+        c.cls = tr.cls;
+        // In motion: the ESKF speed (the tracker's fast class without an ESKF).
+        const bool moving = tr.eskf() ? tr.eskf()->velocity().head<3>().norm() > cfg.corridor.moving_speed : tr.fast();
+        if (moving) ++c.moving_updates;
+        c.points.push_back({tr.pose(), tr.box(), frame->stamp, tr.fast()});
+      }
+    }
+    // Refine with the optimised states of the object window (Eq. 14 with the smoothed poses).
+    for (const WindowObject* o : window.observed_at(k)) {
+      auto it = corridors.find(o->id);
+      if (it == corridors.end()) continue;
+      for (const ObjectState& st : o->states) {
+        for (auto p = it->second.points.rbegin(); p != it->second.points.rend(); ++p) {
+          if (p->t < st.t) break;
+          if (p->t == st.t) {
+            p->T_world_obj = st.T_world_obj;
+            p->box = Box3::from_pose(st.T_world_obj, p->box.size);
+            break;
+          }
+        }
+      }
+    }
+  }
+
+  LioTrackStep process(const Frame& f) {
+    Stopwatch total;
+    Stopwatch w;
+    timing = {};
+    tracked = false;
+    have_sweep = false;
+    coupled.clear();
+    num_objects = 0;
+    frame = &f;
+    LioTrackStep out;
+
+    // 1. Detections.
+    detections.clear();
+    if (cfg.detections == DetectionSource::Dataset) {
+      detections = f.detections;
+    } else if (detector) {
+      std::optional<SE3> T_pred;
+      if (poses.size() >= 2) T_pred = poses.back() * (poses[poses.size() - 2].inverse() * poses.back());
+      if (poses.size() == 1) T_pred = poses.back();
+      detections = detector->detect(f.cloud, T_pred).objects;
+    }
+    out.num_detections = static_cast<int>(detections.size());
+    timing.detection = w.lap();
+
+    // 2-3. Odometry with the hooks, and the solve.
+    out.odometry = odom.process(f);
+    const double hooks = timing.corridor + timing.tracking + timing.joint;
+    timing.odometry = std::max(0.0, out.odometry.timing.total - hooks);
+    timing.solve = std::max(0.0, out.odometry.timing.optimization - timing.tracking - timing.joint);
+    w.restart();
+    out.T_world_lidar = out.odometry.T_world_lidar;
+    out.num_removed_online = out.odometry.num_filtered_points;
+    if (out.odometry.status == OdometryStatus::Skipped) {
+      frame = nullptr;
+      timing.total = total.elapsed();
+      out.timing = timing;
+      return out;
+    }
+    poses.push_back(out.T_world_lidar);
+
+    // 4. Tracking (coupling none: on the final pose), feedback, reports, corridors.
+    if (tracking_on() && !tracked) {
+      Stopwatch wt;
+      track_step = tracker.update(f.stamp, detections, out.T_world_lidar);
+      tracked = true;
+      timing.tracking += wt.elapsed();
+      w.restart();
+    }
+    if (tracked) {
+      window.read_back(odom_smoother());
+      std::map<int, const ObjectState*> newest;
+      for (const WindowObject* o : window.observed_at(f.index)) newest[o->id] = &o->states.back();
+      if (cfg.joint.velocity_feedback) {
+        for (const auto& [id, s] : newest) tracker.set_track_velocity(id, s->xi);
+      }
+      const SE3 T_lw = out.T_world_lidar.inverse();
+      for (const Object3D& o : track_step.objects) {
+        const auto it = newest.find(o.id);
+        Object3D r = (cfg.joint.report_optimized && it != newest.end())
+                         ? with_pose(o, it->second->T_world_obj, it->second->xi)
+                         : o;
+        out.tracks_world.push_back(r);
+        out.tracks_lidar.push_back(to_lidar(r, T_lw));
+      }
+      record_corridors(track_step, f.index);
+      timing.joint += w.lap();
+    }
+    out.num_objects = num_objects;
+    out.num_coupled = static_cast<int>(coupled.size());
+
+    // 5. The labelled world map at the final pose.
+    if (have_sweep) {
+      map.insert(sweep_copy, removed_copy, out.T_world_lidar, f.stamp, f.index);
+      timing.map = w.lap();
+    }
+    frame = nullptr;
+    timing.total = total.elapsed();
+    out.timing = timing;
+    return out;
+  }
+
+  Smoother& odom_smoother() { return odom.smoother(); }
+
+  void finish(LioTrackResult& r) {
+    r.corridors.clear();
+    for (const auto& [id, c] : corridors) r.corridors.push_back(c);
+    r.map = map.cloud();
+    r.map_times = map.times();
+    r.removed_online = map.removed_online();
+    r.removed_offline.clear();
+    if (cfg.corridor.offline && tracking_on()) {
+      r.removed_offline = corridor.filter_map(map.cloud().points, map.times(), r.corridors);
+    }
+    std::vector<std::size_t> kept;
+    std::vector<std::size_t> removed;
+    for (std::size_t i = 0; i < r.map.size(); ++i) {
+      const bool gone = r.removed_online[i] || (!r.removed_offline.empty() && r.removed_offline[i]);
+      (gone ? removed : kept).push_back(i);
+    }
+    r.static_map = r.map.select(kept);
+    r.removed_points = cfg.keep_removed ? r.map.select(removed) : PointCloud{};
+  }
+};
+
+LioTrack::LioTrack(const LioTrackConfig& config, const Calibration& calibration, WarningSink warnings) {
+  config.validate();
+  impl_ = std::make_unique<Impl>(config, calibration, std::move(warnings));
+}
+LioTrack::~LioTrack() = default;
+LioTrack::LioTrack(LioTrack&&) noexcept = default;
+LioTrack& LioTrack::operator=(LioTrack&&) noexcept = default;
+
+LioTrackStep LioTrack::process(const Frame& frame) { return impl_->process(frame); }
+void LioTrack::finish(LioTrackResult& result) { impl_->finish(result); }
+const LioOdometry& LioTrack::odometry() const { return impl_->odom; }
+const LabelledMap& LioTrack::map() const { return impl_->map; }
+const LioTrackConfig& LioTrack::config() const { return impl_->cfg; }
+std::vector<ObjectCorridor> LioTrack::corridors() const {
+  std::vector<ObjectCorridor> out;
+  for (const auto& [id, c] : impl_->corridors) out.push_back(c);
+  return out;
+}
+
+LioTrackResult run_lio_track(const Dataset& dataset, const LioTrackConfig& config, const WarningSink& warnings,
+                             const ProgressSink& progress) {
+  LioTrackConfig cfg = config;
+  if (!dataset.info().has_imu) cfg.odometry.mode = OdometryMode::LidarOnly;
+  if (cfg.detections == DetectionSource::Dataset && !dataset.info().has_detections) {
+    warn(warnings, "run_lio_track: the data set has no 3D detections: objects are not tracked");
+    cfg.detections = DetectionSource::None;
+  }
+  LioTrack lt(cfg, dataset.calibration(), warnings);
+  LioTrackResult r;
+  const std::size_t n = dataset.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    LioTrackStep s = lt.process(dataset.frame(i));
+    r.status.push_back(s.odometry.status);
+    r.tracks_world.push_back(std::move(s.tracks_world));
+    r.tracks_lidar.push_back(std::move(s.tracks_lidar));
+    r.timing.push_back(s.timing);
+    r.num_objects.push_back(s.num_objects);
+    r.num_coupled.push_back(s.num_coupled);
+    report_progress(progress, i + 1, n);
+  }
+  r.trajectory = lt.odometry().trajectory();
+  lt.finish(r);
+  return r;
+}
+
+MapCleaningResult map_cleaning(const LioTrackResult& result, CleaningMode mode) {
+  if (!result.map.has_label()) throw std::invalid_argument("map_cleaning: the map has no point labels");
+  std::vector<bool> kept(result.map.size(), true);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const bool on = result.removed_online.size() == kept.size() && result.removed_online[i];
+    const bool off = result.removed_offline.size() == kept.size() && result.removed_offline[i];
+    kept[i] = mode == CleaningMode::Online ? !on : mode == CleaningMode::Offline ? !off : !(on || off);
+  }
+  return evaluate_map_cleaning(result.map.label, kept);
+}
+
+}  // namespace liotrack

@@ -1,0 +1,60 @@
+// The accumulated labelled world map: voxel cap, range limit, non-finite points skipped, and
+// every kept point with its label, capture time, frame and online-removal flag.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "liotrack/core/errors.hpp"
+#include "liotrack/pipeline/labelled_map.hpp"
+
+namespace liotrack {
+namespace {
+
+TEST(LabelledMap, KeepsTheFirstPointsPerVoxelWithTheirFields) {
+  LabelledMapConfig cfg;
+  cfg.voxel = 1.0;
+  cfg.max_points_per_voxel = 2;
+  cfg.max_range = 50.0;
+  LabelledMap map(cfg);
+  const SE3 T_world_lidar = SE3::from_translation(Vec3(100.0, 0.0, 0.0));
+  PointCloud sweep;
+  // Three points in voxel (110, 0, 0) of the world (the third is dropped), one in another voxel,
+  // one beyond max_range, one NaN.
+  for (const Vec3& p : {Vec3(10.1, 0.2, 0.3), Vec3(10.5, 0.5, 0.5), Vec3(10.9, 0.9, 0.9), Vec3(12.5, 0.5, 0.5),
+                        Vec3(60.0, 0.0, 0.0), Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0)}) {
+    sweep.points.push_back(p);
+  }
+  sweep.label = {7, 0, 7, 0, 0, 0};
+  sweep.time = {0.01f, 0.02f, 0.03f, 0.04f, 0.05f, 0.06f};
+  map.insert(sweep, {1, 0, 0, 1, 0, 0}, T_world_lidar, 2.0, 5);
+  ASSERT_EQ(map.size(), 3u);
+  EXPECT_NEAR((map.cloud().points[0] - Vec3(110.1, 0.2, 0.3)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((map.cloud().points[2] - Vec3(112.5, 0.5, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_EQ(map.cloud().label, (std::vector<std::int32_t>{7, 0, 0}));
+  EXPECT_FALSE(map.cloud().has_time());
+  ASSERT_EQ(map.times().size(), 3u);
+  EXPECT_NEAR(map.times()[0], 2.01, 1e-6);
+  EXPECT_NEAR(map.times()[2], 2.04, 1e-6);
+  EXPECT_EQ(map.removed_online(), (std::vector<std::uint8_t>{1, 0, 1}));
+  EXPECT_EQ(map.frames(), (std::vector<std::uint32_t>{5, 5, 5}));
+  // A second sweep: the full voxel takes nothing more, the other one more point.
+  map.insert(sweep, {}, T_world_lidar, 2.1, 6);
+  EXPECT_EQ(map.size(), 4u);
+  EXPECT_EQ(map.removed_online().back(), 0);
+  // Wrong flag count.
+  EXPECT_THROW(map.insert(sweep, {1, 0}, T_world_lidar, 2.2, 7), std::logic_error);
+}
+
+TEST(LabelledMapConfig, RejectsBadValues) {
+  LabelledMapConfig c;
+  c.voxel = 0.0;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c = {};
+  c.max_points_per_voxel = 0;
+  EXPECT_THROW(c.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace liotrack

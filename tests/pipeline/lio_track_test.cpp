@@ -1,0 +1,108 @@
+// LIO-Track end to end on a short simulated intersection (ego waiting among crossing traffic,
+// stop-and-go objects): map-cleaning rates against the simulator's point labels and the ego APE
+// of full coupling against plain LIO (coupling none), plus the API's input checks.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "liotrack/core/errors.hpp"
+#include "liotrack/eval/trajectory_metrics.hpp"
+#include "liotrack/pipeline/lio_track.hpp"
+#include "liotrack/sim/scenario_config.hpp"
+#include "liotrack/sim/sim_dataset.hpp"
+#include "liotrack/sim/simulator.hpp"
+
+namespace liotrack {
+namespace {
+
+// 60 frames (6 s) of the intersection preset, the ego waiting 4 s; HDL-64E with a quarter of
+// its columns to keep the suite fast. Rendered once for every test of this file.
+const SimDataset& intersection() {
+  static const SimDataset data = [] {
+    ScenarioConfig sc = scenario_preset(SceneKind::Intersection);
+    sc.lidar = lidar_preset("hdl64");
+    sc.lidar.azimuth_steps /= 4;
+    sc.duration = 6.0;
+    sc.ego_stop_duration = 4.0;
+    return SimDataset(simulate(sc));
+  }();
+  return data;
+}
+
+struct PipelineRun {
+  LioTrackResult result;
+  double ape = 0.0;  // m, translation RMSE, SE(3)-aligned
+};
+
+PipelineRun run_mode(CouplingMode mode) {
+  const SimDataset& data = intersection();
+  LioTrackConfig cfg;
+  cfg.odometry = odometry_preset("default");
+  cfg.joint.coupling = mode;
+  PipelineRun r;
+  r.result = run_lio_track(data, cfg);
+  Trajectory gt;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Frame f = data.frame(i);
+    if (f.T_world_lidar_gt) gt.push_back(f.stamp, *f.T_world_lidar_gt);
+  }
+  ApeConfig ac;
+  ac.alignment = Alignment::SE3;
+  r.ape = evaluate_ape(gt, r.result.trajectory, ac).translation.rmse;
+  return r;
+}
+
+TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
+  const PipelineRun none = run_mode(CouplingMode::None);
+  const PipelineRun full = run_mode(CouplingMode::Full);
+  const LioTrackResult& r = full.result;
+  ASSERT_EQ(r.trajectory.size(), intersection().size());
+  ASSERT_EQ(r.tracks_world.size(), intersection().size());
+  ASSERT_TRUE(r.map.has_label());
+  ASSERT_EQ(r.removed_online.size(), r.map.size());
+  ASSERT_EQ(r.removed_offline.size(), r.map.size());
+  ASSERT_EQ(r.static_map.size() + r.removed_points.size(), r.map.size());
+  const MapCleaningResult on = map_cleaning(r, CleaningMode::Online);
+  const MapCleaningResult off = map_cleaning(r, CleaningMode::Offline);
+  const MapCleaningResult both = map_cleaning(r, CleaningMode::Both);
+  std::printf("APE none %.4f full %.4f; online PR %.4f RR %.4f; offline PR %.4f RR %.4f; both PR %.4f RR %.4f\n",
+              none.ape, full.ape, on.preservation_rate, on.rejection_rate, off.preservation_rate, off.rejection_rate,
+              both.preservation_rate, both.rejection_rate);
+  int coupled = 0;
+  for (const int c : r.num_coupled) coupled += c;
+  EXPECT_GT(coupled, 0);  // the rule admitted objects
+  // Limits: the measured values (offline PR 0.9858, RR 0.9507; online PR 0.9964, RR 0.6893;
+  // APE none 0.0433 m, full 0.0444 m) less a margin of 0.005 on PR, 0.03 on RR, 5 mm on APE.
+  EXPECT_GE(off.preservation_rate, 0.980);
+  EXPECT_GE(off.rejection_rate, 0.920);
+  EXPECT_GE(on.preservation_rate, 0.991);
+  EXPECT_GE(on.rejection_rate, 0.659);
+  EXPECT_GT(off.rejection_rate, on.rejection_rate);  // offline also removes stops and track starts
+  EXPECT_LE(full.ape, none.ape + 0.005);
+  EXPECT_LT(full.ape, 0.06);
+}
+
+TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {
+  LioTrackConfig cfg;
+  cfg.joint.sigma_fast[0] = -1.0;
+  EXPECT_THROW(LioTrack(cfg, Calibration{}), ConfigError);
+  // Detections none: plain LIO, no tracks, nothing removed.
+  LioTrackConfig none;
+  none.odometry = odometry_preset("default");
+  none.detections = DetectionSource::None;
+  LioTrack lt(none, intersection().calibration());
+  for (std::size_t i = 0; i < 5; ++i) {
+    const LioTrackStep s = lt.process(intersection().frame(i));
+    EXPECT_TRUE(s.tracks_world.empty());
+    EXPECT_EQ(s.num_removed_online, 0u);
+  }
+  LioTrackResult r;
+  lt.finish(r);
+  EXPECT_TRUE(r.removed_points.empty());
+  EXPECT_EQ(r.static_map.size(), r.map.size());
+}
+
+}  // namespace
+}  // namespace liotrack
