@@ -12,7 +12,7 @@ list(REMOVE_ITEM cli_srcs ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
 add_library(liotrack_cli STATIC ${cli_srcs})
 target_include_directories(liotrack_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(liotrack_cli PUBLIC liotrack::core liotrack::geometry liotrack::io liotrack::sim liotrack::eval
-    liotrack::tracking liotrack::report liotrack::odometry liotrack::detection liotrack::fusion
+    liotrack::tracking liotrack::report liotrack::odometry liotrack::detection liotrack::fusion liotrack::pipeline
     yaml-cpp CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 if(TARGET liotrack_rosbag)
   target_link_libraries(liotrack_cli PUBLIC liotrack::rosbag)

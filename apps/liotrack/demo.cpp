@@ -150,6 +150,16 @@ DemoOutcome run_demo(const DemoConfig& config, const DemoOptions& opts, const Wa
                         fmt_num(100 * c.hota, 1) + " / " + fmt_num(100 * c.mota, 1) + " / " + std::to_string(c.id_switches)});
     }
   }
+  if (!std::isnan(value(drive.metrics, "map_cleaning.offline.rejection_rate"))) {
+    const auto pct = [&](const char* name) { return fmt_num(100.0 * value(drive.metrics, name), 1); };
+    t.rows.push_back({"map", "dynamic points removed, online / offline [%]",
+                      pct("map_cleaning.online.rejection_rate") + " / " + pct("map_cleaning.offline.rejection_rate")});
+    t.rows.push_back({"", "static points kept, online / offline [%]",
+                      pct("map_cleaning.online.preservation_rate") + " / " + pct("map_cleaning.offline.preservation_rate")});
+  }
+  t.rows.push_back({"joint", "objects / tightly coupled per sweep",
+                    fmt_num(value(drive.metrics, "objects_per_sweep.mean"), 1) + " / " +
+                        fmt_num(value(drive.metrics, "coupled_per_sweep.mean"), 1)});
   t.rows.push_back({"timing", "per sweep, median [ms]", fmt_num(drive.median_sweep_ms, 1)});
   report::RunReport rep = drive.report;
 

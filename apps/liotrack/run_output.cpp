@@ -13,6 +13,7 @@
 #include "liotrack/io/pcd.hpp"
 #include "liotrack/io/trajectory_io.hpp"
 #include "liotrack/odometry/lio_odometry.hpp"
+#include "liotrack/pipeline/lio_track.hpp"
 #include "liotrack/report/process_stats.hpp"
 #include "liotrack/report/report_writer.hpp"
 #include "liotrack/tracking/tracker.hpp"
@@ -61,6 +62,12 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (const double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -93,11 +100,20 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
 
   OdometryConfig odometry_config = config.odometry;
   if (!opts.out_bag.empty()) odometry_config.output_deskewed = true;  // the bag's sweep topic
-  LioOdometry odometry(odometry_config, dataset.calibration(), warnings);
-  std::optional<Tracker> tracker;
-  if (tracking) tracker.emplace(config.tracking, warnings);
-  std::optional<ClassicalDetector> detector;
-  if (use_classical) detector.emplace(config.detector);
+  // LIO-Track (seed 000): odometry, tracking, the joint ego-object graph and the corridors in
+  // one estimator; joint.coupling none is plain LIO next to a stand-alone tracker.
+  LioTrackConfig lt_config;
+  lt_config.odometry = odometry_config;
+  lt_config.tracker = config.tracking;
+  lt_config.detections = use_classical ? DetectionSource::Classical
+                         : tracking    ? DetectionSource::Dataset
+                                       : DetectionSource::None;
+  lt_config.detector = config.detector;
+  lt_config.joint = config.joint;
+  lt_config.corridor = config.corridor;
+  lt_config.map = config.map;
+  lt_config.keep_removed = true;
+  LioTrack lio_track(lt_config, dataset.calibration(), warnings);
 
   RunOutcome out;
   TrackInput track_input;
@@ -112,6 +128,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   report::TimingLog timing;
   std::vector<double> sweep_seconds;
   std::size_t lio_sweeps = 0;
+  std::vector<double> objects_per_frame, coupled_per_frame;
 
 #ifdef LIOTRACK_HAVE_ROSBAG
   // The results bag: base = the IMU when the data has one (the odometry's body), else the LiDAR.
@@ -128,27 +145,24 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   for (std::size_t i = 0; i < n; ++i) {
     const Frame frame = dataset.frame(i);
     Stopwatch clock;
-    const OdometryStep step = odometry.process(frame);
+    LioTrackStep lt_step = lio_track.process(frame);
+    const OdometryStep& step = lt_step.odometry;
     lio_sweeps += step.lio ? 1 : 0;
     std::vector<std::pair<std::string, double>> row{
         {"preprocess", step.timing.preprocess}, {"deskew", step.timing.deskew},
         {"downsample", step.timing.downsample}, {"registration", step.timing.registration},
-        {"optimization", step.timing.optimization}, {"map_update", step.timing.map_update}};
+        {"optimization", lt_step.timing.solve}, {"map_update", step.timing.map_update},
+        {"corridor", lt_step.timing.corridor}, {"labelled_map", lt_step.timing.map}};
+    objects_per_frame.push_back(static_cast<double>(lt_step.num_objects));
+    coupled_per_frame.push_back(static_cast<double>(lt_step.num_coupled));
     if (tracking) {
-      Stopwatch det_clock;
-      std::vector<Object3D> dets;
-      if (detector) {
-        dets = detector->detect(frame.cloud, step.T_world_lidar).objects;
-      } else {
-        dets = frame.detections;
-      }
-      const double det_s = detector ? det_clock.lap() : 0.0;
-      const TrackerStep ts = tracker->update(frame.stamp, dets, step.T_world_lidar);
-      const double trk_s = det_clock.lap();
+      const double det_s = lt_step.timing.detection;
+      const double trk_s = lt_step.timing.tracking + lt_step.timing.joint;
       row.emplace_back("detection", det_s);
-      row.emplace_back("tracking", trk_s);
-      std::vector<Object3D> lidar = ts.objects_lidar;
-      std::vector<Object3D> world = ts.objects;
+      row.emplace_back("tracking", lt_step.timing.tracking);
+      row.emplace_back("joint", lt_step.timing.joint);
+      std::vector<Object3D> lidar = std::move(lt_step.tracks_lidar);
+      std::vector<Object3D> world = std::move(lt_step.tracks_world);
       for (auto* v : {&lidar, &world})
         for (auto& obj : *v) obj.frame = static_cast<int>(i);
       if (track_input.camera) {
@@ -157,7 +171,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
       track_run.tracks_lidar.push_back(std::move(lidar));
       track_run.tracks_world.push_back(world);
       track_run.frame_seconds.push_back(det_s + trk_s);
-      track_input.detections.push_back(dets);
+      track_input.detections.push_back(std::move(lt_step.detections));
       track_input.gt.push_back(frame.objects_gt);
     }
     const double total = clock.elapsed();
@@ -180,7 +194,9 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     progress.update(i + 1);
   }
   progress.finish();
-  out.estimate = odometry.trajectory();
+  out.estimate = lio_track.odometry().trajectory();
+  LioTrackResult lt_result;
+  lio_track.finish(lt_result);
   // The ground truth in the estimate's world, anchored at the first pose of the final (smoothed)
   // trajectory: the window may have moved that pose since process() first reported it.
   Trajectory gt;
@@ -202,8 +218,12 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     write_times(opts.out / "times.txt", times);
   }
   write_timing_csv(opts.out / "timing.csv", timing_rows);
-  const PointCloud map = odometry.map_cloud();
+  // map.pcd: the static map (every accumulated point that no corridor removed); without the
+  // labelled map (map.enabled false), the odometry's local map.
+  const bool have_map = !lt_result.map.empty();
+  const PointCloud map = have_map ? lt_result.static_map : lio_track.odometry().map_cloud();
   write_pcd(opts.out / "map.pcd", map);
+  if (have_map && !lt_result.removed_points.empty()) write_pcd(opts.out / "removed_points.pcd", lt_result.removed_points);
 #ifdef LIOTRACK_HAVE_ROSBAG
   if (bag) {
     if (!out.estimate.empty()) bag->write_map(out.estimate.poses().back().t, map);
@@ -232,7 +252,21 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   rep.config_yaml = dump_yaml(config);
   rep.version = LIOTRACK_VERSION " (" LIOTRACK_GIT_DESCRIBE ")";
   rep.trajectory.estimate = out.estimate;
-  rep.map.before = map;
+  if (have_map) {
+    rep.map.before = lt_result.map;
+    rep.map.after = lt_result.static_map;
+    // Map cleaning (seed 000, Sec. III-C) against the data set's point labels.
+    if (lt_result.map.has_label()) {
+      flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
+      flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
+      flatten(map_cleaning(lt_result, CleaningMode::Both), "map_cleaning.both", m);
+      flatten(map_cleaning(lt_result, CleaningMode::Both), "", rep.map.metrics);
+    }
+  } else {
+    rep.map.before = map;
+  }
+  m.push_back({"objects_per_sweep.mean", mean(objects_per_frame)});
+  m.push_back({"coupled_per_sweep.mean", mean(coupled_per_frame)});
   rep.timing = timing;
 
   if (gt.size() >= 2) {

@@ -10,6 +10,9 @@
 #include "liotrack/detection/classical_detector.hpp"
 #include "liotrack/eval/flat_metrics.hpp"
 #include "liotrack/odometry/odometry_config.hpp"
+#include "liotrack/pipeline/corridor_filter.hpp"
+#include "liotrack/pipeline/joint_config.hpp"
+#include "liotrack/pipeline/labelled_map.hpp"
 #include "liotrack/report/run_data.hpp"
 #include "liotrack/tracking/tracker_config.hpp"
 #ifdef LIOTRACK_HAVE_ROSBAG
@@ -30,6 +33,9 @@ struct RunConfig {
   ClassicalDetectorConfig detector = classical_detector_preset("urban");
   TrackEvalConfig tracking_eval;
   KittiOdometryConfig kitti_odometry;  ///< segment lengths of the KITTI odometry error
+  JointConfig joint;                   ///< the joint ego-object graph (coupling none|loose|full)
+  CorridorConfig corridor;             ///< spatial-temporal corridors (dynamic-point removal)
+  LabelledMapConfig map;               ///< the accumulated world map (map.pcd, map cleaning)
 #ifdef LIOTRACK_HAVE_ROSBAG
   RosbagOutputConfig out_bag;          ///< topics and frames of --out-bag
 #endif
@@ -42,6 +48,9 @@ struct RunConfig {
     v("detector", detector, "model-free LiDAR detector (--detections classical)");
     v("tracking_eval", tracking_eval, "MOT evaluation against labels");
     v("kitti_odometry", kitti_odometry, "KITTI odometry error segments");
+    v("joint", joint, "LIO-Track joint ego-object optimisation (seed 000, Eq. 18)");
+    v("corridor", corridor, "spatial-temporal corridor removal of dynamic points (seed 000, Eq. 14)");
+    v("map", map, "accumulated world map: the static map of map.pcd");
 #ifdef LIOTRACK_HAVE_ROSBAG
     v("out_bag", out_bag, "the results bag of --out-bag (RViz, Foxglove Studio)");
 #endif
@@ -53,6 +62,9 @@ struct RunConfig {
     detector.validate();
     tracking_eval.validate();
     kitti_odometry.validate();
+    joint.validate();
+    corridor.validate();
+    map.validate();
 #ifdef LIOTRACK_HAVE_ROSBAG
     out_bag.validate();
 #endif

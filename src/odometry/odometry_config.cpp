@@ -64,6 +64,11 @@ OdometryConfig odometry_preset(std::string_view name) {
     // One OXTS packet a sweep (10 Hz): integrating the gyro over 0.1 s steps misses the rate's
     // changes within a step (the car pitches at ~1 Hz), an error that acts as extra gyro noise.
     cfg.imu.gyro_noise = 5e-3;
+    // The packet stamps jitter by +-5 ms around the steady scanner (docs/kitti.md): about
+    // +-0.025 m of position a step at 5 m/s, which the default accelerometer noise (0.02) does
+    // not cover, so the IMU pulled LIO below LiDAR-only on APE and parked cars; with 1.0 LIO is
+    // at least as good on every figure of `eval kitti` on 0000 (docs/kitti.md).
+    cfg.imu.accel_noise = 1.0;
     return cfg;
   }
   throw ConfigError("preset", "unknown odometry preset '" + std::string(name) + "' (default|kitti)");

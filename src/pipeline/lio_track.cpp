@@ -179,6 +179,7 @@ struct LioTrack::Impl {
       detections = detector->detect(f.cloud, T_pred).objects;
     }
     out.num_detections = static_cast<int>(detections.size());
+    out.detections = detections;
     timing.detection = w.lap();
 
     // 2-3. Odometry with the hooks, and the solve.

@@ -17,7 +17,8 @@ TEST(DemoCommand, ShortDemoEvaluatesDriveAndHarbourAndWritesOneReport) {
   const fs::path out = dir / "demo";
   const ExeResult r = run_exe("demo --frames 60 --harbour-frames 80 --out " + out.string() + " -q", dir);
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* f : {"summary.json", "report/index.html", "urban/trajectory.tum", "urban/metrics.json"}) {
+  for (const char* f : {"summary.json", "report/index.html", "urban/trajectory.tum", "urban/metrics.json",
+                        "urban/map.pcd", "urban/removed_points.pcd"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_NE(r.out.find("odometry"), std::string::npos) << r.out;
@@ -31,8 +32,14 @@ TEST(DemoCommand, ShortDemoEvaluatesDriveAndHarbourAndWritesOneReport) {
   EXPECT_LT(m["drive.ape.translation_m.rmse"].get<double>(), 0.05);
   EXPECT_LT(m["drive.rpe.translation_m.rmse"].get<double>(), 0.03);
   EXPECT_GT(m["drive.path_length_m"].get<double>(), 30.0);
-  // Tracking against the simulator's labels (measured car MOTA 0.595).
+  // Tracking against the simulator's labels (measured car MOTA 0.595, the same as the tracker
+  // outside the joint graph).
   EXPECT_GT(m["drive.mot.car.clear.mota"].get<double>(), 0.4);
+  // Corridor map cleaning against the simulator's point labels (measured: offline rejection
+  // 0.966 and preservation 0.999 over these 60 sweeps; 0.983 / 0.994 over 200).
+  EXPECT_GT(m["drive.map_cleaning.offline.rejection_rate"].get<double>(), 0.9);
+  EXPECT_GT(m["drive.map_cleaning.offline.preservation_rate"].get<double>(), 0.98);
+  EXPECT_GT(m["drive.objects_per_sweep.mean"].get<double>(), 0.5);  // measured 1.0
   // The harbour (measured: 67 % of the labelled boat samples found, centre error median
   // 0.78 m): boats found and their centres within a boat's width.
   EXPECT_EQ(m["harbour.frames"].get<double>(), 80.0);

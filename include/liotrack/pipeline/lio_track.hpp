@@ -80,6 +80,7 @@ struct LioTrackStep {
   std::vector<Object3D> tracks_world;   ///< reported tracks, world frame (= the odometry's)
   std::vector<Object3D> tracks_lidar;   ///< the same in this sweep's LiDAR frame
   int num_detections = 0;
+  std::vector<Object3D> detections;     ///< the detections of this sweep (LiDAR frame), as tracked
   int num_objects = 0;                  ///< object states added at this sweep
   int num_coupled = 0;                  ///< of which tightly coupled
   std::size_t num_removed_online = 0;   ///< points removed before registration
