@@ -58,6 +58,7 @@ void register_run(CLI::App& app) {
     if (preset == "auto") preset = (kind == InputKind2::Kitti || kind == InputKind2::KittiRaw) ? "kitti" : "default";
     cfg.odometry = odometry_preset(preset);
     apply_scene_preset(o->input, cfg.input);
+    if (o->input.sim_scene == "harbour") cfg.detector = classical_detector_preset("harbour");  // boats on water
     if (o->detections == "dataset" || o->detections == "auto") {
       cfg.input.kitti.detections = KittiDetectionSource::PointRcnn;
     }

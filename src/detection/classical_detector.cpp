@@ -114,10 +114,12 @@ ClassicalDetectorConfig classical_detector_preset(std::string_view name) {
     // A VLP-16 sees a boat 30 m away with one or two scan lines, from 2 m above the water.
     c.classifier.boat.max_clearance = 2.5;
     c.classifier.boat.min_height = 0.3;
-    // Quay walls between moored boats: thin pieces in line with static voxels.
+    // Quay walls between moored boats and pier faces: pieces up to 2 m wide in line with
+    // static voxels. 1 m left 12 false boat tracks in 30 s
+    // of the simulated harbour, 2 m leaves 7 (docs/detection.md, "Tracks in the harbour").
     c.continuation_length = 20.0;
     c.continuation_offset = 0.3;
-    c.continuation_max_width = 1.0;
+    c.continuation_max_width = 2.0;
     c.continuation_static = true;
     c.classifier.water_level = -2.0;
     c.classifier.car.enabled = false;

@@ -159,7 +159,8 @@ TEST(DetectionSim, HarbourBoatsAndStructures) {
   const DetectionCounts& boat = r.counts.at(ObjectClass::Boat);
   EXPECT_GT(boat.tp + boat.fn, 1000u);
   EXPECT_GT(r.moving, 300u);
-  // Measured: 0.624 / 0.776, moving boats 0.656 found, 0.54 false boats on structures per frame.
+  // Measured: 0.571 / 0.785, moving boats 0.652 found, 0.44 false boats on structures per frame
+  // (with continuation_max_width 1 m, before issue 12: 0.624 / 0.776, 0.656, 0.54).
   EXPECT_GE(boat.recall(), 0.55);
   EXPECT_GE(boat.precision(), 0.70);
   EXPECT_GE(static_cast<double>(r.moving_found) / static_cast<double>(r.moving), 0.55);
