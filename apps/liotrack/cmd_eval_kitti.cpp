@@ -24,9 +24,10 @@ struct EvalKittiConfig {
   int drop_places = 5;          ///< runs of dropped sweeps in the stress variant
   int drop_length = 3;          ///< sweeps per run
   double parked_max_span = 3.0; ///< m, a labelled car whose world centres span less is parked
-  /// m/s^2/sqrt(Hz): extra LIO rows with this accelerometer noise, which covers the 10 Hz
-  /// packets' stamp jitter (+-5 ms at 5 m/s = +-0.025 m a step; docs/kitti.md); 0 = no rows
-  double jitter_accel_noise = 1.0;
+  /// m/s^2/sqrt(Hz): extra LIO rows with this accelerometer noise. The `kitti` preset has 1.0
+  /// (it covers the 10 Hz packets' stamp jitter, docs/kitti.md); the default 0.02 here is the
+  /// preset before 2026-12-14, so the rows show what the change does; 0 = no rows
+  double jitter_accel_noise = 0.02;
 
   template <class V>
   void fields(V& v) {

@@ -150,7 +150,7 @@ DemoOutcome run_demo(const DemoConfig& config, const DemoOptions& opts, const Wa
                         fmt_num(100 * c.hota, 1) + " / " + fmt_num(100 * c.mota, 1) + " / " + std::to_string(c.id_switches)});
     }
   }
-  if (!std::isnan(value(drive.metrics, "map_cleaning.offline.rejection_rate"))) {
+  if (!std::isnan(value(drive.metrics, "map_cleaning.both.rejection_rate"))) {
     const auto pct = [&](const char* name) { return fmt_num(100.0 * value(drive.metrics, name), 1); };
     t.rows.push_back({"map", "dynamic points removed, online / offline [%]",
                       pct("map_cleaning.online.rejection_rate") + " / " + pct("map_cleaning.offline.rejection_rate")});

@@ -256,9 +256,10 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     rep.map.before = lt_result.map;
     rep.map.after = lt_result.static_map;
     // Map cleaning (seed 000, Sec. III-C) against the data set's point labels.
-    if (lt_result.map.has_label()) {
-      flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
-      flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
+    // Only the filters that ran (a mode that is off would read as "nothing removed").
+    if (lt_result.map.has_label() && (config.corridor.online || config.corridor.offline)) {
+      if (config.corridor.online) flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
+      if (config.corridor.offline) flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
       flatten(map_cleaning(lt_result, CleaningMode::Both), "map_cleaning.both", m);
       flatten(map_cleaning(lt_result, CleaningMode::Both), "", rep.map.metrics);
     }

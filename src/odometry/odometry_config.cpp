@@ -67,7 +67,8 @@ OdometryConfig odometry_preset(std::string_view name) {
     // The packet stamps jitter by +-5 ms around the steady scanner (docs/kitti.md): about
     // +-0.025 m of position a step at 5 m/s, which the default accelerometer noise (0.02) does
     // not cover, so the IMU pulled LIO below LiDAR-only on APE and parked cars; with 1.0 LIO is
-    // at least as good on every figure of `eval kitti` on 0000 (docs/kitti.md).
+    // at least as good on every figure of the full run of 0000 (not on APE and end drift with
+    // dropped sweeps; docs/kitti.md).
     cfg.imu.accel_noise = 1.0;
     return cfg;
   }

@@ -96,6 +96,11 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
     throw std::invalid_argument("CorridorFilter::filter_map: " + std::to_string(points_world.size()) +
                                 " points but " + std::to_string(times.size()) + " times");
   }
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    if (!std::isfinite(times[i])) {
+      throw std::invalid_argument("CorridorFilter::filter_map: the time of point " + std::to_string(i) + " is not finite");
+    }
+  }
   std::vector<std::uint8_t> removed(points_world.size(), 0);
   std::vector<std::size_t> order(points_world.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -117,6 +122,9 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
     Aabb3 bounds;
     add_box(bounds, I, a.T_world_obj, 0.5 * a.box.size + mm);
     add_box(bounds, I, b.T_world_obj, 0.5 * b.box.size + mm);
+    // The midpoint too (as filter_sweep samples it): a turning box's interpolated corners pass
+    // outside the end boxes' bounds.
+    add_box(bounds, I, a.T_world_obj.interpolate_decoupled(b.T_world_obj, 0.5), 0.25 * (a.box.size + b.box.size) + mm);
     for (auto it = first_at(a.t); it != order.end() && times[*it] <= b.t; ++it) {
       const std::size_t i = *it;
       if (removed[i] || !bounds.contains(points_world[i])) continue;

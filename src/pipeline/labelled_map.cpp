@@ -18,7 +18,22 @@ struct LabelledMap::Grid {
   std::unordered_map<VoxelKey, std::uint8_t, VoxelKeyHash> count;
 };
 
-LabelledMap::LabelledMap(const LabelledMapConfig& config) : config_(config), grid_(std::make_shared<Grid>()) {
+LabelledMap::~LabelledMap() = default;
+LabelledMap::LabelledMap(LabelledMap&&) noexcept = default;
+LabelledMap& LabelledMap::operator=(LabelledMap&&) noexcept = default;
+LabelledMap::LabelledMap(const LabelledMap& other)
+    : config_(other.config_),
+      cloud_(other.cloud_),
+      times_(other.times_),
+      frames_(other.frames_),
+      removed_online_(other.removed_online_),
+      grid_(std::make_unique<Grid>(*other.grid_)) {}
+LabelledMap& LabelledMap::operator=(const LabelledMap& other) {
+  if (this != &other) *this = LabelledMap(other);
+  return *this;
+}
+
+LabelledMap::LabelledMap(const LabelledMapConfig& config) : config_(config), grid_(std::make_unique<Grid>()) {
   config_.validate();
 }
 
@@ -49,8 +64,10 @@ void LabelledMap::insert(const PointCloud& sweep, const std::vector<std::uint8_t
   PointCloud part = sweep.select(keep);
   part.points = std::move(world);
   for (std::size_t j = 0; j < keep.size(); ++j) {
+    // A non-finite per-point time (a bad driver field) falls back to the sweep's stamp: the
+    // offline corridor filter sorts and searches these times.
     const double dt = sweep.has_time() ? static_cast<double>(sweep.time[keep[j]]) : 0.0;
-    times_.push_back(stamp + dt);
+    times_.push_back(std::isfinite(dt) ? stamp + dt : stamp);
     frames_.push_back(static_cast<std::uint32_t>(frame));
     removed_online_.push_back(removed_online.empty() ? 0 : removed_online[keep[j]]);
   }

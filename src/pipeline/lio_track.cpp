@@ -183,7 +183,15 @@ struct LioTrack::Impl {
     timing.detection = w.lap();
 
     // 2-3. Odometry with the hooks, and the solve.
-    out.odometry = odom.process(f);
+    try {
+      out.odometry = odom.process(f);
+    } catch (...) {
+      // The window hook may have added object blocks and factors before the throw: take them
+      // out again, so that a caller who catches and streams on finds a consistent smoother.
+      window.read_back(odom_smoother());
+      frame = nullptr;
+      throw;
+    }
     const double hooks = timing.corridor + timing.tracking + timing.joint;
     timing.odometry = std::max(0.0, out.odometry.timing.total - hooks);
     timing.solve = std::max(0.0, out.odometry.timing.optimization - timing.tracking - timing.joint);

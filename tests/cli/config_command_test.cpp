@@ -34,6 +34,24 @@ TEST(ConfigCommand, OutputLoadsBackUnchanged) {
   EXPECT_EQ(loaded.out, printed.out);
 }
 
+TEST(ConfigCommand, SensorPresetFilesLoadIntoTheirCommands) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  const fs::path config = fs::path(LIOTRACK_SOURCE_DIR) / "config";
+  ExeResult r = run_exe("run --sim-scene urban --config " + (config / "kitti_hdl64.yaml").string() +
+                            " --out " + (dir / "x").string() + " --print-config",
+                        dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("    enabled: false  # motion-compensate the sweeps"), std::string::npos);
+  EXPECT_NE(r.out.find("    accel_noise: 1  #"), std::string::npos);
+  EXPECT_NE(r.out.find("    timestamps: raw  #"), std::string::npos);
+  r = run_exe("fuse --sim " + dir.string() + " --config " + (config / "vlp16_usv.yaml").string() + " --out " +
+                  (dir / "y").string() + " --print-config",
+              dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("      sensor_height: 2  #"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("      vertical_resolution: 2  #"), std::string::npos) << r.out;
+}
+
 TEST(ConfigCommand, UnknownCommandListsTheKnownOnes) {
   const fs::path dir = liotrack::testing::temp_dir();
   const ExeResult r = run_exe("config nope", dir);

@@ -26,6 +26,14 @@ const fs::path& harbour_sequence() {
   // Not under testing::temp_dir(): that is the calling test's folder, which temp_dir() empties
   // when the test asks for it (after this may have run). One per process (ctest runs tests in
   // parallel processes).
+  // Removed when the process ends.
+  struct Cleanup {
+    fs::path path;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
   static const fs::path dir = [] {
     const fs::path d = fs::temp_directory_path() / "liotrack_tests" / ("FuseCommand.harbour." + std::to_string(::getpid()));
     fs::remove_all(d);
@@ -35,6 +43,7 @@ const fs::path& harbour_sequence() {
     write_sequence(Simulator(c), d);
     return d;
   }();
+  static const Cleanup cleanup{dir};
   return dir;
 }
 

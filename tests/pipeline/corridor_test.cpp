@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <vector>
 
 #include "liotrack/core/errors.hpp"
@@ -112,6 +114,9 @@ TEST(CorridorFilter, OfflineInterpolatesAlongTheCorridor) {
   EXPECT_EQ(filter.filter_map(pts, times, corridors), std::vector<std::uint8_t>(pts.size(), 0));
   // Lengths differ.
   EXPECT_THROW((void)filter.filter_map(pts, std::vector<double>(3, 0.0), corridors), std::invalid_argument);
+  std::vector<double> nan_times = times;
+  nan_times[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)filter.filter_map(pts, nan_times, corridors), std::invalid_argument);
 }
 
 // Stop-and-go: the object stands at x = 0 for t in [0, 2), then drives along x at 5 m/s. Points

@@ -95,9 +95,10 @@ TEST(ObjectWindow, StaticLandmarkCorrectsTheEgoOnlyWhenTightlyCoupled) {
   const LandmarkRun full = run_landmark(CouplingMode::Full, delta);
   ASSERT_EQ(full.tight.size(), 1u);  // confirmed, consistent, >= 6 hits: coupled
   EXPECT_NEAR(full.error_before, perturbation, 1e-9);
-  // The weak odometry prior against the chain of exact detections: measured 2.0 mm and 1.6e-4 rad (limits 12.5 mm, 3e-3 rad).
-  EXPECT_LT(full.error_after, 0.05 * perturbation);
-  EXPECT_LT(full.yaw_error_after, 0.003);
+  // The weak odometry prior against the chain of exact detections: measured 2.0 mm and 1.6e-4 rad
+  // (limits ~3x: 6 mm, 5e-4 rad).
+  EXPECT_LT(full.error_after, 0.006);
+  EXPECT_LT(full.yaw_error_after, 5e-4);
 
   const LandmarkRun loose = run_landmark(CouplingMode::Loose, delta);
   EXPECT_TRUE(loose.tight.empty());

@@ -47,6 +47,30 @@ TEST(LabelledMap, KeepsTheFirstPointsPerVoxelWithTheirFields) {
   EXPECT_THROW(map.insert(sweep, {1, 0}, T_world_lidar, 2.2, 7), std::logic_error);
 }
 
+TEST(LabelledMap, NonFiniteTimeFallsBackToTheStampAndCopiesAreDeep) {
+  LabelledMapConfig cfg;
+  cfg.voxel = 1.0;
+  cfg.max_points_per_voxel = 1;
+  LabelledMap map(cfg);
+  PointCloud sweep;
+  sweep.points = {Vec3(5.2, 0.2, 0.2), Vec3(7.2, 0.2, 0.2)};
+  sweep.time = {std::numeric_limits<float>::quiet_NaN(), 0.05f};
+  map.insert(sweep, {}, SE3(), 3.0, 0);
+  ASSERT_EQ(map.times().size(), 2u);
+  EXPECT_DOUBLE_EQ(map.times()[0], 3.0);  // the stamp, not NaN
+  EXPECT_NEAR(map.times()[1], 3.05, 1e-6);
+  // A copy has its own voxel counts: inserting into it leaves the original as it was, and the
+  // copy's full voxels take nothing more.
+  LabelledMap copy = map;
+  PointCloud other;
+  other.points = {Vec3(9.5, 0.5, 0.5), Vec3(5.7, 0.7, 0.7)};  // a new voxel, a full one
+  copy.insert(other, {}, SE3(), 3.1, 1);
+  EXPECT_EQ(copy.size(), 3u);
+  EXPECT_EQ(map.size(), 2u);
+  map.insert(other, {}, SE3(), 3.1, 1);
+  EXPECT_EQ(map.size(), 3u);  // the original's counts did not see the copy's insert
+}
+
 TEST(LabelledMapConfig, RejectsBadValues) {
   LabelledMapConfig c;
   c.voxel = 0.0;

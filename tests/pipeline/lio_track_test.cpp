@@ -74,13 +74,14 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
   for (const int c : r.num_coupled) coupled += c;
   EXPECT_GT(coupled, 0);  // the rule admitted objects
   // Limits: the measured values (offline PR 0.9858, RR 0.9507; online PR 0.9964, RR 0.6893;
-  // APE none 0.0433 m, full 0.0444 m) less a margin of 0.005 on PR, 0.03 on RR, 5 mm on APE.
+  // APE none 0.0433 m, full 0.0444 m) less a margin of 0.005 on PR, 0.03 on RR; the full
+  // coupling is 1.1 mm worse here (60 sweeps, decimated), allowed up to 3 mm.
   EXPECT_GE(off.preservation_rate, 0.980);
   EXPECT_GE(off.rejection_rate, 0.920);
   EXPECT_GE(on.preservation_rate, 0.991);
   EXPECT_GE(on.rejection_rate, 0.659);
   EXPECT_GT(off.rejection_rate, on.rejection_rate);  // offline also removes stops and track starts
-  EXPECT_LE(full.ape, none.ape + 0.005);
+  EXPECT_LE(full.ape, none.ape + 0.003);
   EXPECT_LT(full.ape, 0.06);
 }
 

@@ -39,6 +39,11 @@ class LabelledMap {
  public:
   /// Throws ConfigError for an invalid config.
   explicit LabelledMap(const LabelledMapConfig& config);
+  ~LabelledMap();
+  LabelledMap(const LabelledMap& other);  ///< deep copy (the copy has its own voxel counts)
+  LabelledMap& operator=(const LabelledMap& other);
+  LabelledMap(LabelledMap&&) noexcept;
+  LabelledMap& operator=(LabelledMap&&) noexcept;
 
   /// Adds a sweep in the LiDAR frame at `stamp` (its points at T_world_lidar, captured at
   /// stamp + time[i]); removed_online is empty or one flag per point (1 = removed). Every sweep
@@ -60,7 +65,7 @@ class LabelledMap {
   std::vector<std::uint32_t> frames_;
   std::vector<std::uint8_t> removed_online_;
   struct Grid;
-  std::shared_ptr<Grid> grid_;
+  std::unique_ptr<Grid> grid_;
 };
 
 }  // namespace liotrack
