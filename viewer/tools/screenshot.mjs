@@ -28,11 +28,23 @@ try {
     await page.route(/^(?!file:)/, (route) => route.abort());
     await page.goto(pathToFileURL(file).href);
     await page.waitForTimeout(opts.wait);
+    if (opts.middleFrame) {
+      // The time slider to the middle of the sequence, so that tracked boxes show.
+      await page.evaluate(() => {
+        const slider = document.querySelector('input[type=range][max]:not([max="1"])');
+        const sliders = [...document.querySelectorAll('input[type=range]')];
+        const time = sliders.reduce((a, b) => (Number(b.max) > Number(a.max) ? b : a), slider || sliders[0]);
+        if (!time) return;
+        time.value = String(Math.round(Number(time.max) / 2));
+        time.dispatchEvent(new Event('input', { bubbles: true }));
+      });
+      await page.waitForTimeout(1000);
+    }
     await page.screenshot({ path: path.join(out, png), fullPage: opts.full });
     console.log(path.join(out, png));
   };
   await shoot('index.html', 'report.png', { wait: 500, full: false });
-  await shoot('viewer.html', 'viewer.png', { wait: 3000, full: false });
+  await shoot('viewer.html', 'viewer.png', { wait: 3000, full: false, middleFrame: true });
 } finally {
   await browser.close();
 }
