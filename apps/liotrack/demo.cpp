@@ -136,7 +136,10 @@ DemoOutcome run_demo(const DemoConfig& config, const DemoOptions& opts, const Wa
 
   TextTable t{{"part", "metric", "value"}, {}};
   t.rows.push_back({opts.scene, "sweeps", std::to_string(drive_data.size())});
-  t.rows.push_back({"odometry", "APE translation RMSE [m] (SE(3)-aligned)", fmt_num(value(drive.metrics, "ape.translation_m.rmse"), 3)});
+  t.rows.push_back({"odometry",
+                    value(drive.metrics, "ape.se3_aligned") == 1.0 ? "APE translation RMSE [m] (SE(3)-aligned)"
+                                                                   : "APE translation RMSE [m] (no SE(3) fit)",
+                    fmt_num(value(drive.metrics, "ape.translation_m.rmse"), 3)});
   t.rows.push_back({"", "APE anchored at the first pose [m / deg]",
                     fmt_num(value(drive.metrics, "ape_origin.translation_m.rmse"), 3) + " / " +
                         fmt_num(value(drive.metrics, "ape_origin.rotation_deg.rmse"), 3)});

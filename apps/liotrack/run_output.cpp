@@ -274,12 +274,21 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     out.ground_truth = gt;
     ApeConfig ape_cfg;
     ape_cfg.alignment = Alignment::SE3;
-    out.ape = evaluate_ape(gt, out.estimate, ape_cfg);
+    try {
+      out.ape = evaluate_ape(gt, out.estimate, ape_cfg);
+    } catch (const std::invalid_argument& e) {
+      // A trajectory whose positions are collinear or coincident (a vessel holding station, a
+      // straight line) does not determine an SE(3) fit: APE against the first pose instead.
+      if (warnings) warnings("APE: " + std::string(e.what()) + "; reported with the ground truth anchored at the first pose");
+      ape_cfg.alignment = Alignment::None;
+      out.ape = evaluate_ape(gt, out.estimate, ape_cfg);
+    }
     RpeConfig rpe_cfg;
     out.rpe = evaluate_rpe(gt, out.estimate, rpe_cfg);
     const KittiOdometryResult kitti = evaluate_kitti_odometry(gt, out.estimate, config.kitti_odometry);
     const EndDriftResult drift = evaluate_end_drift(gt, out.estimate);
     flatten(*out.ape, "ape", m);
+    m.push_back({"ape.se3_aligned", ape_cfg.alignment == Alignment::SE3 ? 1.0 : 0.0});
     // Also without alignment (the ground truth is anchored at the first pose): on a near-straight
     // path the SE(3) fit of the positions leaves the roll about the path axis to noise, which
     // shows as a constant rotation error; this one does not have that problem.
@@ -294,9 +303,10 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     rep.trajectory.rpe = out.rpe;
     if (kitti.has_segments()) rep.trajectory.kitti = kitti;
     std::snprintf(line, sizeof(line),
-                  "  trajectory: APE %.3f m RMSE (SE(3)-aligned), RPE %.4f m / %.4f deg per frame, "
+                  "  trajectory: APE %.3f m RMSE (%s), RPE %.4f m / %.4f deg per frame, "
                   "KITTI error %s %%, end drift %.2f %%\n",
-                  out.ape->translation.rmse, out.rpe->translation.rmse, out.rpe->rotation.rmse,
+                  out.ape->translation.rmse,
+                  ape_cfg.alignment == Alignment::SE3 ? "SE(3)-aligned" : "anchored at the first pose", out.rpe->translation.rmse, out.rpe->rotation.rmse,
                   kitti.has_segments() ? fmt_num(kitti.translation_percent, 3).c_str() : "-", drift.percent);
     summary += line;
   }

@@ -56,6 +56,20 @@ TEST(RunCommand, KittiLidarOnlyOn30Sweeps) {
   EXPECT_FALSE(fs::exists(out / "report"));
 }
 
+TEST(RunCommand, DegenerateTrajectoryFallsBackToTheFirstPoseAnchor) {
+  // The harbour's VLP-16 sees too little for the registration (docs/odometry.md): the estimate
+  // does not move, its positions are coincident and the SE(3) fit of the APE is undetermined.
+  // The run must still finish, with the APE anchored at the first pose and a warning.
+  const fs::path dir = liotrack::testing::temp_dir();
+  const fs::path out = dir / "run";
+  const ExeResult r = run_exe("run --sim-scene harbour --frames 30 --detections none --no-report --out " + out.string(), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("anchored at the first pose"), std::string::npos) << r.err;
+  const auto m = read_json(out / "metrics.json");
+  EXPECT_EQ(m["ape.se3_aligned"].get<double>(), 0.0);
+  EXPECT_GT(m["ape.translation_m.rmse"].get<double>(), 0.0);
+}
+
 TEST(RunCommand, BadInputsAreOneLineErrors) {
   const fs::path dir = liotrack::testing::temp_dir();
   ExeResult r = run_exe("run --out " + (dir / "x").string(), dir);
