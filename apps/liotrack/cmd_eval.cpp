@@ -9,6 +9,7 @@
 #include "liotrack/io/kitti_label.hpp"
 #include "liotrack/io/trajectory_io.hpp"
 #include "table.hpp"
+#include "track_input.hpp"
 
 namespace liotrack::cli {
 
@@ -46,26 +47,10 @@ struct EvalMotConfig {
 
 namespace {
 
-std::size_t count_columns(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot open the file");
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream s(line);
-    std::size_t n = 0;
-    std::string tok;
-    while (s >> tok) ++n;
-    return n;
-  }
-  throw InputError(path.string(), "the file has no poses");
-}
-
 }  // namespace
 
 Trajectory read_trajectory_file(const std::string& path, const std::string& times, double period) {
-  const std::size_t cols = count_columns(path);
+  const std::size_t cols = pose_file_columns(path);
   if (cols == 8) return read_tum(path);
   if (cols == 12) {
     return read_kitti_trajectory(path, times.empty() ? std::vector<double>{} : read_times(times), period);

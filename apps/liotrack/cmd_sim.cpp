@@ -5,6 +5,7 @@
 #include "liotrack/sim/sequence_writer.hpp"
 #include "liotrack/sim/simulator.hpp"
 #include "progress.hpp"
+#include "run_input.hpp"
 
 namespace liotrack::cli {
 
@@ -29,10 +30,7 @@ void register_sim(CLI::App& app) {
   add_config_help<ScenarioConfig>(*cmd);
   cmd->callback([o] {
     setup_logging(o->common);
-    SceneKind kind = SceneKind::Urban;
-    for (const auto& [k, name] : kSceneKindNames)
-      if (name == o->scene) kind = k;
-    ScenarioConfig cfg = scenario_preset(kind);
+    ScenarioConfig cfg = scenario_preset(parse_scene(o->scene, "scene"));
     if (!o->lidar.empty()) cfg.lidar = lidar_preset(o->lidar);
     if (o->frames > 0) {
       // Applied before the overrides so that --set rate=... keeps the frame count meaningful.

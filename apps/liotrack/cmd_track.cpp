@@ -9,6 +9,7 @@
 #include "liotrack/report/process_stats.hpp"
 #include "liotrack/report/report_writer.hpp"
 #include "progress.hpp"
+#include "run_input.hpp"
 #include "table.hpp"
 #include "track_eval.hpp"
 #include "track_output.hpp"
@@ -87,13 +88,6 @@ TrackerMethod parse_method(const std::string& name, const char* option) {
     if (n == name) return m;
   }
   throw ConfigError(option, "unknown method '" + name + "' (expected lio_track|no_eskf|no_ndd|no_eskf_no_ndd|ab3dmot)");
-}
-
-SceneKind parse_scene(const std::string& name) {
-  for (const auto& [k, n] : kSceneKindNames) {
-    if (n == name) return k;
-  }
-  throw ConfigError("--sim-scene", "unknown scene '" + name + "' (expected urban|highway|intersection|harbour)");
 }
 
 /// Defaults with the method's preset and the scene's scenario, then --config and --set.

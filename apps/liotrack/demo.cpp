@@ -17,13 +17,6 @@ namespace liotrack::cli {
 
 namespace {
 
-SceneKind scene_kind(const std::string& name) {
-  for (const auto& [k, n] : kSceneKindNames) {
-    if (n == name) return k;
-  }
-  throw ConfigError("--scene", "unknown scene '" + name + "'");
-}
-
 double per_frame_ms(const FusionResult& r) {
   return r.frames.empty() ? 0.0 : 1e3 * r.total_timing.total() / static_cast<double>(r.frames.size());
 }
@@ -103,7 +96,7 @@ double value(const FlatMetrics& m, const std::string& name) {
 
 DemoConfig demo_config(const DemoOptions& opts) {
   DemoConfig c;
-  c.drive.input.sim = scenario_preset(scene_kind(opts.scene));
+  c.drive.input.sim = scenario_preset(parse_scene(opts.scene, "--scene"));
   c.drive.input.sim.seed = opts.seed;
   c.drive.input.sim.duration = static_cast<double>(opts.frames) / c.drive.input.sim.rate;
   c.drive.odometry = odometry_preset("default");

@@ -10,6 +10,7 @@
 #include "liotrack/core/stopwatch.hpp"
 #include "liotrack/io/kitti_dataset.hpp"
 #include "liotrack/odometry/lio_odometry.hpp"
+#include "liotrack/report/timing.hpp"
 #include "liotrack/tracking/tracker_config.hpp"
 
 namespace liotrack::cli {
@@ -24,21 +25,9 @@ double cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return kEvalNaN;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-double quantile_of(std::vector<double> v, double q) {
-  if (v.empty()) return kEvalNaN;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(pos);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+/// report::quantile (numpy's linear method; the median at q = 0.5), NaN for no values.
+double quantile_of(const std::vector<double>& v, double q) { return v.empty() ? kEvalNaN : report::quantile(v, q); }
+double median_of(const std::vector<double>& v) { return quantile_of(v, 0.5); }
 
 }  // namespace
 

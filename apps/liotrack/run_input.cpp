@@ -45,11 +45,15 @@ InputKind2 input_kind(const InputOptions& o) {
   return kind;
 }
 
-void apply_scene_preset(const InputOptions& o, InputConfig& config) {
-  if (o.sim_scene.empty()) return;
-  for (const auto& [k, name] : kSceneKindNames) {
-    if (name == o.sim_scene) config.sim = scenario_preset(k);
+SceneKind parse_scene(const std::string& name, const std::string& option) {
+  for (const auto& [k, n] : kSceneKindNames) {
+    if (n == name) return k;
   }
+  throw ConfigError(option, "unknown scene '" + name + "' (expected urban|highway|intersection|harbour)");
+}
+
+void apply_scene_preset(const InputOptions& o, InputConfig& config) {
+  if (!o.sim_scene.empty()) config.sim = scenario_preset(parse_scene(o.sim_scene));
 }
 
 namespace {

@@ -63,6 +63,9 @@ void add_input_options(CLI::App& cmd, InputOptions& opts);
 enum class InputKind2 { Kitti, KittiRaw, SimLayout, SimScene, Bag };
 InputKind2 input_kind(const InputOptions& opts);
 
+/// The scene of a name (urban|highway|intersection|harbour); ConfigError naming `option` else.
+SceneKind parse_scene(const std::string& name, const std::string& option = "--sim-scene");
+
 /// The scene preset named by --sim-scene, for defaults that depend on it (call before the
 /// --config/--set overrides are applied).
 void apply_scene_preset(const InputOptions& opts, InputConfig& config);

@@ -16,6 +16,7 @@
 #include "liotrack/pipeline/lio_track.hpp"
 #include "liotrack/report/process_stats.hpp"
 #include "liotrack/report/report_writer.hpp"
+#include "liotrack/report/timing.hpp"
 #include "liotrack/tracking/tracker.hpp"
 #include "progress.hpp"
 #include "table.hpp"
@@ -55,27 +56,14 @@ void write_timing_csv(const std::filesystem::path& path, const std::vector<std::
   }
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 double mean(const std::vector<double>& v) {
   double sum = 0.0;
   for (const double x : v) sum += x;
   return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(pos);
-  const std::size_t hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
+/// report::quantile (numpy's linear method; the median at q = 0.5), 0 for no values.
+double quantile(const std::vector<double>& v, double q) { return v.empty() ? 0.0 : report::quantile(v, q); }
 
 InputKind track_input_kind(const DatasetInfo& info) {
   return info.has_point_labels ? InputKind::Simulator : InputKind::Kitti;
@@ -234,7 +222,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   FlatMetrics& m = out.metrics;
   m.push_back({"frames", static_cast<double>(n)});
   m.push_back({"lio_fraction", static_cast<double>(lio_sweeps) / static_cast<double>(n)});
-  out.median_sweep_ms = 1e3 * median(sweep_seconds);
+  out.median_sweep_ms = 1e3 * quantile(sweep_seconds, 0.5);
   m.push_back({"time.sweep_ms.median", out.median_sweep_ms});
   m.push_back({"time.sweep_ms.p95", 1e3 * quantile(sweep_seconds, 0.95)});
   m.push_back({"path_length_m", out.estimate.path_length()});

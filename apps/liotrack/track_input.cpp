@@ -22,22 +22,6 @@ namespace {
 
 bool dataset_poses(const std::string& v) { return v == "oxts" || v == "gt"; }
 
-std::size_t count_columns(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string(), "cannot open the file");
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    std::istringstream s(line);
-    std::size_t n = 0;
-    std::string tok;
-    while (s >> tok) ++n;
-    return n;
-  }
-  throw InputError(path.string(), "the file has no poses");
-}
-
 // The simulated detector reports vans and trucks as cars: evaluate against the classes it can
 // report, else every truck tracked as a Car would be a false positive and a missed Truck.
 void to_detector_classes(std::vector<std::vector<Object3D>>& gt) {
@@ -54,8 +38,24 @@ std::string sim_name(const ScenarioConfig& c) {
 
 }  // namespace
 
+std::size_t pose_file_columns(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string(), "cannot open the file");
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream s(line);
+    std::size_t n = 0;
+    std::string tok;
+    while (s >> tok) ++n;
+    return n;
+  }
+  throw InputError(path.string(), "the file has no poses");
+}
+
 void attach_pose_file(TrackInput& input, const fs::path& file, double max_time_diff, const WarningSink& warnings) {
-  const std::size_t cols = count_columns(file);
+  const std::size_t cols = pose_file_columns(file);
   const std::size_t n = input.frames();
   input.T_world_lidar.assign(n, std::nullopt);
   input.poses_source = file.string();

@@ -61,6 +61,10 @@ TrackInput load_detections_input(const std::filesystem::path& detections, const 
                                  const std::filesystem::path& labels, double frame_period,
                                  const PoseSource& poses, const WarningSink& warnings);
 
+/// Columns of the first non-comment line of a pose file: 8 for TUM, 12 for KITTI 3x4. Throws
+/// InputError naming the file when it cannot be read or has no pose line.
+std::size_t pose_file_columns(const std::filesystem::path& path);
+
 /// Reads a T_world_lidar trajectory file (TUM or KITTI 3x4) for the frames of `input`.
 /// Frames without a pose within max_time_diff get nullopt (the tracker coasts through them).
 void attach_pose_file(TrackInput& input, const std::filesystem::path& file, double max_time_diff,
