@@ -175,13 +175,15 @@ struct LioOdometry::Impl {
     s.keyframe = true;
     window.push_back(std::move(s));
   }
-  void start_lidar_chain(std::size_t k, double t, const SE3& T_wl, const Vec6& xi, double pose_sigma) {
+  void start_lidar_chain(std::size_t k, double t, const SE3& T_wl, const Vec6& xi, double pose_sigma,
+                         double velocity_sigma = 2.0) {
     clear_window();
     phase = Phase::LidarOnly;
     smoother.add_pose_block(state_block(k, "pose"), T_wl);
     smoother.add_vector_block(state_block(k, "twist"), xi);
     Eigen::VectorXd sig(12);
-    sig << Vec3::Constant(pose_sigma), Vec3::Constant(0.1 * pose_sigma), Vec3::Constant(2.0), Vec3::Constant(0.5);
+    sig << Vec3::Constant(pose_sigma), Vec3::Constant(0.1 * pose_sigma), Vec3::Constant(velocity_sigma),
+        Vec3::Constant(0.5);
     smoother.add_factor(gaussian_prior({pose_prior_block(T_wl), vector_prior_block(xi)}, sig),
                         {state_block(k, "pose"), state_block(k, "twist")});
     WindowState s;
@@ -236,7 +238,9 @@ struct LioOdometry::Impl {
       Vec6 sig;
       sig << Vec3::Constant(cfg.gnss_correction_walk * std::sqrt(dt)),
           Vec3::Constant(cfg.gnss_correction_walk_rotation * std::sqrt(dt));
-      smoother.add_factor(std::make_shared<PoseBetweenFactor>(SE3(), sig), {pc, c});
+      // Anchored at the state's map pose: the walk is what the correction does to the vehicle.
+      smoother.add_factor(std::make_shared<PoseBetweenFactor>(SE3(), sig, smoother.pose(state_block(k, "pose"))),
+                          {pc, c});
     } else {
       smoother.add_pose_block(c, last_correction);
       Eigen::VectorXd sig(6);
@@ -250,6 +254,20 @@ struct LioOdometry::Impl {
     }
   }
   // The world is aligned to ENU after the solve of the first sweep with an attituded fix.
+  // The LiDAR's velocity (LiDAR frame) from the fix nearest the stamp that has a velocity and
+  // an attitude: v_lidar = R_lidar_imu R_enu_imu^T v_enu (the lever-arm term w x l is left out).
+  std::optional<Vec3> gnss_start_velocity(const Frame& f) const {
+    if (!cfg.gnss_initial_velocity || !lio_wanted()) return std::nullopt;
+    const GnssFix* best = nullptr;
+    for (const GnssFix& fix : f.gnss) {
+      if (!fix.velocity_enu || !fix.rpy || !fix.velocity_enu->allFinite() || !fix.rpy->allFinite()) continue;
+      if (std::abs(fix.t - f.stamp) > cfg.gnss_max_time_offset) continue;
+      if (!best || std::abs(fix.t - f.stamp) < std::abs(best->t - f.stamp)) best = &fix;
+    }
+    if (!best) return std::nullopt;
+    return Vec3(calib.T_lidar_imu.so3() * (fix_attitude_enu(*best).inverse() * *best->velocity_enu));
+  }
+
   void align_gnss(std::size_t k, const std::vector<GnssMeasurement>& fixes) {
     if (gnss.aligned() || fixes.empty()) return;
     const SE3 T_world_body = smoother.pose(state_block(k, "pose"));
@@ -504,7 +522,16 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
   // into the new one), or marginalise the oldest when full; then add this sweep's state.
   const std::vector<GnssMeasurement> fixes = gnss_fixes(f);
   if (first) {
-    start_lidar_chain(k, f.stamp, window.empty() ? SE3() : T_pred_wl, Vec6::Zero(), 1e-3);
+    Vec6 xi0 = Vec6::Zero();
+    double v_sigma = 2.0;
+    if (const std::optional<Vec3> v0 = gnss_start_velocity(f)) {
+      xi0.head<3>() = *v0;
+      v_sigma = cfg.gnss_velocity_sigma;
+      std::ostringstream os;
+      os << "sweep " << k << ": starting at " << v0->norm() << " m/s, the velocity of the GNSS/INS fix";
+      warn(os.str());
+    }
+    start_lidar_chain(k, f.stamp, window.empty() ? SE3() : T_pred_wl, xi0, 1e-3, v_sigma);
     add_gnss_factors(k, fixes);
   } else {
     std::optional<ImuPreintegration> pre_total = pre_step;

@@ -119,7 +119,8 @@ bool GnssPositionFactor::evaluate(const double* const* blocks, double* residuals
   return true;
 }
 
-PoseBetweenFactor::PoseBetweenFactor(const SE3& T_ij, const Vec6& sigmas) : T_ij_(T_ij) {
+PoseBetweenFactor::PoseBetweenFactor(const SE3& T_ij, const Vec6& sigmas, const SE3& anchor)
+    : T_ij_(T_ij), anchor_(anchor) {
   if (!(sigmas.minCoeff() > 0.0) || !sigmas.allFinite()) {
     throw std::invalid_argument("PoseBetweenFactor: sigmas must be > 0");
   }
@@ -131,8 +132,10 @@ PoseBetweenFactor::PoseBetweenFactor(const SE3& T_ij, const Vec6& sigmas) : T_ij
 // e_R = Log(R_ij^T R_i^T R_j): d/d(dtheta_i) = -Jr^-1(e_R) R_j^T R_i, d/d(dtheta_j) = Jr^-1(e_R).
 bool PoseBetweenFactor::evaluate(const double* const* blocks, double* residuals,
                                  double* const* jacobians) const {
-  const SE3 Ti = read_pose(blocks[0]);
-  const SE3 Tj = read_pose(blocks[1]);
+  const SE3 Ti0 = read_pose(blocks[0]);
+  const SE3 Tj0 = read_pose(blocks[1]);
+  const SE3 Ti = Ti0 * anchor_;
+  const SE3 Tj = Tj0 * anchor_;
   const Mat3 RiT = Ti.rotation().transpose();
   const Vec3 dp = RiT * (Tj.translation() - Ti.translation());
   const Vec3 eR = (T_ij_.so3().inverse() * Ti.so3().inverse() * Tj.so3()).log();
@@ -141,18 +144,26 @@ bool PoseBetweenFactor::evaluate(const double* const* blocks, double* residuals,
   Eigen::Map<Vec6>{residuals} = inv_sigma_.cwiseProduct(r);
   if (!jacobians) return true;
   const Mat3 JrInv = SO3::right_jacobian_inverse(eR);
+  // The blocks' decoupled perturbation (p + dp, R Exp(dtheta)) seen on T X:
+  //   dp' = dp - R hat(p_X) dtheta,  dtheta' = R_X^T dtheta.
+  const auto anchored = [&](const SE3& T) {
+    Mat6 M = Mat6::Identity();
+    M.block<3, 3>(0, 3) = -T.rotation() * hat(anchor_.translation());
+    M.block<3, 3>(3, 3) = anchor_.rotation().transpose();
+    return M;
+  };
   if (jacobians[0]) {
     Mat6 J = Mat6::Zero();
     J.block<3, 3>(0, 0) = -RiT;
     J.block<3, 3>(0, 3) = hat(dp);
     J.block<3, 3>(3, 3) = -JrInv * Tj.rotation().transpose() * Ti.rotation();
-    RowMap<6, 6>{jacobians[0]} = inv_sigma_.asDiagonal() * J;
+    RowMap<6, 6>{jacobians[0]} = inv_sigma_.asDiagonal() * J * anchored(Ti0);
   }
   if (jacobians[1]) {
     Mat6 J = Mat6::Zero();
     J.block<3, 3>(0, 0) = RiT;
     J.block<3, 3>(3, 3) = JrInv;
-    RowMap<6, 6>{jacobians[1]} = inv_sigma_.asDiagonal() * J;
+    RowMap<6, 6>{jacobians[1]} = inv_sigma_.asDiagonal() * J * anchored(Tj0);
   }
   return true;
 }

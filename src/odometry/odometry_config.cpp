@@ -44,6 +44,7 @@ void OdometryConfig::validate() const {
   require(pos(prior_gyro_bias_sigma), "prior_gyro_bias_sigma", "must be > 0");
   require(pos(cv_acc_sigma), "cv_acc_sigma", "must be > 0");
   require(pos(cv_angacc_sigma), "cv_angacc_sigma", "must be > 0");
+  require(pos(gnss_velocity_sigma), "gnss_velocity_sigma", "must be > 0");
   require(pos(gnss_std_scale), "gnss_std_scale", "must be > 0");
   require(gnss_lever_arm.allFinite(), "gnss_lever_arm", "must be finite");
   require(pos(gnss_max_time_offset), "gnss_max_time_offset", "must be > 0");

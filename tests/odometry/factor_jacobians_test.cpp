@@ -163,6 +163,30 @@ TEST(FactorJacobians, PoseBetween) {
   EXPECT_LT(testing::factor_residual(g, {pose_block(Ti), pose_block(Ti * Tij)}).norm(), 1e-9);
 }
 
+TEST(FactorJacobians, PoseBetweenWithAnAnchor) {
+  Vec6 sig;
+  sig << 0.1, 0.2, 0.3, 0.01, 0.02, 0.03;
+  const SE3 X(SO3::from_rpy(0.1, -0.2, 1.0), Vec3(1500.0, -300.0, 20.0));
+  const PoseBetweenFactor f(rand_pose(0.5, 2.0), sig, X);
+  for (int trial = 0; trial < 20; ++trial) {
+    EXPECT_LT(max_jacobian_error(f, {pose_block(rand_pose()), pose_block(rand_pose())}), kTol) << trial;
+  }
+  // Hand-computed: corrections that differ by a yaw of 1 mrad about the origin move a vehicle
+  // 1500 m out along x by 1.5 m sideways; the anchored residual sees that, the plain one only
+  // the 1 mrad.
+  const Vec6 unit = Vec6::Ones();
+  const SE3 Ci;
+  const SE3 Cj(SO3::rot_z(1e-3), Vec3::Zero());
+  const SE3 X0(SO3(), Vec3(1500.0, 0.0, 0.0));
+  const Vec6 r_anchor = testing::factor_residual(PoseBetweenFactor(SE3(), unit, X0), {pose_block(Ci), pose_block(Cj)});
+  const Vec6 r_plain = testing::factor_residual(PoseBetweenFactor(SE3(), unit), {pose_block(Ci), pose_block(Cj)});
+  EXPECT_NEAR(r_anchor[1], 1500.0 * std::sin(1e-3), 1e-9);
+  EXPECT_NEAR(r_anchor[0], 1500.0 * (std::cos(1e-3) - 1.0), 1e-9);
+  EXPECT_NEAR(r_anchor[5], 1e-3, 1e-12);
+  EXPECT_NEAR(r_plain.head<3>().norm(), 0.0, 1e-12);
+  EXPECT_NEAR(r_plain[5], 1e-3, 1e-12);
+}
+
 TEST(FactorJacobians, ConstantVelocity) {
   const ConstantVelocityFactor f(0.1, 1.0, 0.5);
   for (int trial = 0; trial < 20; ++trial) {

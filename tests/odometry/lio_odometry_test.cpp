@@ -123,6 +123,50 @@ TEST(LioOdometry, LioBeatsConstantVelocityUnderAggressiveMotion) {
   EXPECT_LT(e_lio.trans_rmse, 0.02);
 }
 
+// A start at 20 m/s: the first sweep's velocity comes from a GNSS/INS fix (velocity in ENU and
+// attitude, as KITTI's OXTS gives them), v_lidar = R_lidar_imu R_enu_imu^T v_enu. (This street
+// has enough structure for a start from zero too, 9 mm RMSE measured; the simulated highway,
+// guard rails and traffic moving with the ego, has not: docs/odometry.md.)
+TEST(LioOdometry, AStartAtSpeedTakesTheVelocityOfTheInsFix) {
+  SequenceSpec s;
+  s.trajectory.v0 = Vec3(20.0, 0.0, 0.0);
+  s.trajectory.amp = Vec3(0.5, 0.5, 0.05);
+  s.trajectory.rpy_amp = Vec3(0.02, 0.02, 0.1);
+  s.frames = 30;
+  std::vector<Frame> frames = make_sequence(s);
+  const SO3 R_enu_world = SO3::rot_z(0.7);  // the simulated world is not ENU-aligned
+  for (Frame& f : frames) {
+    GnssFix fix;
+    fix.t = f.stamp;
+    fix.latitude = 49.0;
+    fix.longitude = 8.4;
+    fix.rpy = (R_enu_world * s.trajectory.rotation(f.stamp)).rpy();
+    fix.velocity_enu = R_enu_world * s.trajectory.velocity(f.stamp);
+    f.gnss.push_back(fix);
+  }
+  const RunResult with_fix = run(frames, lio_config(), s.T_body_lidar);
+  ASSERT_TRUE(with_fix.warned("the velocity of the GNSS/INS fix"));
+  // Sweep 0: the world is the LiDAR frame of sweep 0, so the reported velocity is the fix's
+  // body velocity rotated into the LiDAR: hand-computed from the trajectory, to 1e-6 m/s.
+  const double t0 = frames[0].stamp;
+  const Vec3 v_expected = s.T_body_lidar.so3().inverse() *
+                          (s.trajectory.rotation(t0).inverse() * s.trajectory.velocity(t0));
+  EXPECT_LT((with_fix.steps[0].velocity - v_expected).norm(), 1e-6);
+  // The run then tracks as a start from rest does (1 cm, 0.05 deg per frame).
+  const auto e = frame_errors(frames, with_fix.poses);
+  EXPECT_LT(e.trans_rmse, 0.01);
+  EXPECT_LT(e.rot_rmse, 0.05 * std::numbers::pi / 180);
+  // Switched off, or in LiDAR-only mode, the fix is not used: the start is from zero velocity.
+  OdometryConfig off = lio_config();
+  off.gnss_initial_velocity = false;
+  std::vector<Frame> first(frames.begin(), frames.begin() + 1);
+  const RunResult without = run(first, off, s.T_body_lidar);
+  EXPECT_FALSE(without.warned("GNSS/INS"));
+  EXPECT_LT(without.steps[0].velocity.norm(), 1e-9);
+  const RunResult lidar_only = run(first, lidar_only_config(), s.T_body_lidar);
+  EXPECT_LT(lidar_only.steps[0].velocity.norm(), 1e-9);
+}
+
 TEST(LioOdometry, WindowHookAddsStatesToTheSameProblem) {
   OdometryConfig cfg = lidar_only_config();
   Calibration calib;

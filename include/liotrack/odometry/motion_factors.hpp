@@ -18,7 +18,12 @@
 // PoseBetweenFactor over [pose_i, pose_j] with a measured T_ij and standard deviations
 // sigma = [position (3, frame i); rotation (3)]:
 //   r = diag(1/sigma) [ R_i^T (p_j - p_i) - p_ij ;  Log( R_ij^T R_i^T R_j ) ]
-// (with T_ij = identity: a random walk of a slowly varying transform).
+// (with T_ij = identity: a random walk of a slowly varying transform). With an anchor X the
+// residual is that of (T_i X, T_j X): for the GNSS correction C = T_world_map, X = the state's
+// map-frame pose, so the walk is measured where the vehicle is, not at the map origin (a
+// rotation of C by d rad moves a vehicle 1.5 km from the origin by 1.5 km x d). Jacobians:
+// those of (T_i X, T_j X) times M(T) = [I, -R hat(p_X); 0, R_X^T], the blocks' decoupled
+// perturbation (p + dp, R Exp(dtheta)) carried to T X.
 
 #include "liotrack/odometry/factor.hpp"
 
@@ -62,7 +67,7 @@ class GnssPositionFactor final : public Factor {
 
 class PoseBetweenFactor final : public Factor {
  public:
-  PoseBetweenFactor(const SE3& T_ij, const Vec6& sigmas);
+  PoseBetweenFactor(const SE3& T_ij, const Vec6& sigmas, const SE3& anchor = SE3());
 
   [[nodiscard]] int residual_size() const override { return 6; }
   [[nodiscard]] std::vector<int> block_sizes() const override { return {6, 6}; }
@@ -72,6 +77,7 @@ class PoseBetweenFactor final : public Factor {
  private:
   SE3 T_ij_;
   Vec6 inv_sigma_;
+  SE3 anchor_;
 };
 
 }  // namespace liotrack

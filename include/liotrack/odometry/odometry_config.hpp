@@ -92,6 +92,10 @@ struct OdometryConfig {
   double prior_velocity_sigma = 0.5;          ///< m/s, prior of the first LIO state
   double prior_acc_bias_sigma = 0.2;          ///< m/s^2
   double prior_gyro_bias_sigma = 0.01;        ///< rad/s
+  // A start at speed: the first sweep's velocity from a GNSS/INS fix with velocity and attitude
+  // (KITTI's OXTS, a vessel's telemetry) instead of zero; not in lidar_only mode.
+  bool gnss_initial_velocity = true;
+  double gnss_velocity_sigma = 0.5;           ///< m/s, 1-sigma of that initial velocity
 
   // LiDAR-only motion prior (white-noise-on-acceleration densities).
   double cv_acc_sigma = 4.0;                  ///< m/s^2/sqrt(Hz)
@@ -145,6 +149,8 @@ struct OdometryConfig {
     v("prior_velocity_sigma", prior_velocity_sigma, "m/s, first LIO state's velocity prior");
     v("prior_acc_bias_sigma", prior_acc_bias_sigma, "m/s^2, first state's accelerometer bias prior");
     v("prior_gyro_bias_sigma", prior_gyro_bias_sigma, "rad/s, first state's gyro bias prior");
+    v("gnss_initial_velocity", gnss_initial_velocity, "start from a GNSS/INS fix's velocity (not lidar_only)");
+    v("gnss_velocity_sigma", gnss_velocity_sigma, "m/s, 1-sigma of that initial velocity");
     v("cv_acc_sigma", cv_acc_sigma, "m/s^2/sqrt(Hz), LiDAR-only acceleration noise");
     v("cv_angacc_sigma", cv_angacc_sigma, "rad/s^2/sqrt(Hz), LiDAR-only angular acceleration noise");
     v("use_gnss", use_gnss, "add GNSS position factors");
