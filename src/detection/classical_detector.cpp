@@ -97,6 +97,7 @@ void ClassicalDetectorConfig::validate() const {
   require(std::isfinite(continuation_length) && continuation_length >= 0.0, "continuation_length", "must be finite and >= 0");
   require(std::isfinite(continuation_offset) && continuation_offset >= 0.0, "continuation_offset", "must be finite and >= 0");
   require(std::isfinite(continuation_max_width) && continuation_max_width >= 0.0, "continuation_max_width", "must be finite and >= 0");
+  require(std::isfinite(max_static_fraction) && max_static_fraction >= 0.0, "max_static_fraction", "must be finite and >= 0");
   require(std::isfinite(min_score), "min_score", "must be finite");
 }
 
@@ -121,6 +122,9 @@ ClassicalDetectorConfig classical_detector_preset(std::string_view name) {
     c.continuation_offset = 0.3;
     c.continuation_max_width = 2.0;
     c.continuation_static = true;
+    // max_static_fraction stays off: 0.8 cuts the false boat tracks on piers by about 40 % but
+    // drops most moored boats (Boat recall 0.571 -> 0.294; docs/detection.md, "Tracks in the
+    // harbour"). Opt in with --set detector.max_static_fraction=0.8.
     c.classifier.water_level = -2.0;
     c.classifier.car.enabled = false;
     c.classifier.pedestrian.enabled = false;
@@ -248,6 +252,17 @@ DetectionResult ClassicalDetector::detect(const PointCloud& sweep_lidar, const s
                              config_.continuation_static)) {
       ++out.num_wall_pieces;
       continue;
+    }
+    if (c.cls != ObjectClass::Unknown && use_memory && config_.max_static_fraction < 1.0) {
+      std::size_t num_static = 0;
+      for (const std::size_t k : cluster) {
+        const auto age = memory_.voxel(above_world[cand_above[k]]);
+        num_static += age && age->long_lived;
+      }
+      if (static_cast<double>(num_static) > config_.max_static_fraction * static_cast<double>(cluster.size())) {
+        ++out.num_static;
+        continue;
+      }
     }
     Object3D obj;
     obj.frame = frame_;

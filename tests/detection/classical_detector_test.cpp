@@ -168,6 +168,50 @@ TEST(ClassicalDetector, BackgroundWallAndAParkingCar) {
   EXPECT_EQ(detector.memory().num_voxels(), 0u);
 }
 
+// Harbour preset with max_static_fraction 0.8: a pier head (a 7 m x 4 m slab 1.2 m above the water,
+// boat-sized) is a Boat while it is new, and is dropped as static once its voxels are long-lived;
+// a boat passing 3 m off it at 3 m/s is detected in every sweep. With the rule off the pier
+// head stays a Boat.
+TEST(ClassicalDetector, StaticPierHeadIsDroppedAPassingBoatIsKept) {
+  constexpr double kWater = -2.0;  // the harbour preset: sensor 2 m above the water
+  testing::ScanPattern vlp16;
+  for (int k = 0; k < 16; ++k) vlp16.elevations.push_back(-15.0 + 2.0 * k);
+  vlp16.columns = 1800;
+  const SE3 T_world_lidar(SO3::rot_z(-0.3), Vec3(40.0, -38.0, 0.0));
+  for (const double fraction : {0.8, 1.0}) {
+    ClassicalDetectorConfig config = classical_detector_preset("harbour");
+    config.max_static_fraction = fraction;
+    ClassicalDetector detector(config);
+    const Box3 pier{Vec3(14.0, 6.0, kWater + 0.5 * (1.2 - 4.0)), Vec3(7.0, 4.0, 5.2), 0.0};  // 4 m into the water
+    for (int sweep = 0; sweep < 16; ++sweep) {
+      SyntheticScene scene;
+      scene.ground = [](double, double) { return kWater; };
+      scene.boxes.push_back({pier, Semantic::Structure});
+      const Box3 boat{Vec3(4.0 + 0.3 * sweep, 6.0 - 3.0 - 3.5 - 1.5, kWater + 0.5 * 2.5 - 0.4), Vec3(8.0, 3.0, 2.5), 0.0};
+      scene.boxes.push_back({boat, Semantic::Boat});
+      const PointCloud cloud = testing::cast_sweep(scene, vlp16, testing::rng());
+      const DetectionResult r = detector.detect(cloud, T_world_lidar);
+      bool pier_found = false;
+      bool boat_found = false;
+      for (const Object3D& o : r.objects) {
+        ASSERT_EQ(o.cls, ObjectClass::Boat);
+        pier_found = pier_found || iou_bev(o.box, pier) > 0.3;
+        boat_found = boat_found || iou_bev(o.box, boat) > 0.3;
+      }
+      EXPECT_TRUE(boat_found) << "fraction " << fraction << " sweep " << sweep;
+      if (sweep < config.background.min_age) {
+        EXPECT_TRUE(pier_found) << "fraction " << fraction << " sweep " << sweep;  // new: not yet long-lived
+      } else if (fraction < 1.0) {
+        EXPECT_FALSE(pier_found) << "sweep " << sweep;
+        EXPECT_GE(r.num_static, 1u) << "sweep " << sweep;
+      } else {
+        EXPECT_TRUE(pier_found) << "rule off, sweep " << sweep;
+        EXPECT_EQ(r.num_static, 0u);
+      }
+    }
+  }
+}
+
 struct NameCollector {
   std::set<std::string> names;
   std::string prefix;
@@ -215,6 +259,16 @@ TEST(ClassicalDetectorConfig, ValidationPresetsAndFields) {
   EXPECT_FALSE(h.classifier.car.enabled);
   EXPECT_TRUE(h.level_with_pose);
   EXPECT_THROW((void)classical_detector_preset("moon"), ConfigError);
+  EXPECT_EQ(classical_detector_preset("urban").max_static_fraction, 1.0);  // off: parked cars stay
+  EXPECT_EQ(h.max_static_fraction, 1.0);  // off: moored boats stay (docs/detection.md)
+  c = {};
+  c.max_static_fraction = -0.1;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "max_static_fraction");
+  }
 
   NameCollector names;
   ClassicalDetectorConfig all;
@@ -222,7 +276,7 @@ TEST(ClassicalDetectorConfig, ValidationPresetsAndFields) {
   for (const char* n : {"ground.max_tilt", "ground.zone_sectors", "background.tall_height", "clustering.tolerance",
                         "box.lshape.angle_step", "classifier.car.max_height", "classifier.boat.surface",
                         "classifier.water_level", "max_point_height", "background_fraction", "continuation_length",
-                        "level_with_pose", "min_score"}) {
+                        "level_with_pose", "max_static_fraction", "min_score"}) {
     EXPECT_TRUE(names.names.count(n)) << n;
   }
 }

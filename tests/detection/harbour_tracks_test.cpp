@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <map>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "liotrack/detection/classical_detector.hpp"
 #include "liotrack/detection/detection_eval.hpp"
@@ -37,11 +39,34 @@ struct TrackRun {
   std::size_t moored_tracked = 0; ///< ... overlapped by a reported track
   std::size_t moving_ids = 0;     ///< moving boats (label ids) seen in range ...
   std::size_t moving_ids_tracked = 0;  ///< ... overlapped by a reported track at least once
+  std::size_t moving_id_switches = 0;  ///< changes of the track id that overlaps a moving boat best
 };
 
-TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double high_score) {
+bool dump_false_tracks() {
+  const char* s = std::getenv("LIOTRACK_HARBOUR_DUMP");
+  return s && s[0] == '1';
+}
+
+// What a reported box sits on: the semantic classes of the sweep points inside it (grown by
+// 0.3 m), as "Structure:40 ParkedVehicle:3".
+std::string semantics_in(const Frame& frame, const Box3& box) {
+  Box3 grown = box;
+  grown.size += Vec3::Constant(0.6);
+  std::map<int, int> count;
+  for (std::size_t i = 0; i < frame.cloud.size(); ++i) {
+    if (frame.cloud.has_semantic() && grown.contains(frame.cloud.points[i])) ++count[static_cast<int>(frame.cloud.semantic[i])];
+  }
+  static const char* names[] = {"Unknown", "Ground", "Building", "Vegetation", "Pole", "Parked", "Vehicle",
+                                "Pedestrian", "Cyclist", "Water", "Boat", "Structure"};
+  std::string out;
+  for (const auto& [k, n] : count) out += std::string(k < 12 ? names[k] : "?") + ":" + std::to_string(n) + " ";
+  return out;
+}
+
+TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double high_score, std::size_t seed = 1) {
   ScenarioConfig sc = scenario_preset(SceneKind::Harbour);
   sc.duration = duration;
+  sc.seed = seed;
   sc.threads = 2;
   const Simulator sim(sc);
   ClassicalDetector detector(dc);
@@ -51,6 +76,9 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
   std::map<int, bool> overlaps;  // track id -> overlapped a boat label once
   std::map<int, std::size_t> reports;
   std::set<int> moving_seen, moving_hit;
+  std::map<int, int> moving_last_track;  // boat label id -> track id overlapping it best last time
+  std::map<int, std::vector<std::string>> lines;  // track id -> one line per report (dump)
+  const bool dump = dump_false_tracks();
   TrackRun out;
   for (std::size_t f = 0; f < sim.num_frames(); ++f) {
     Frame frame = sim.frame(f);
@@ -60,16 +88,35 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
     const TrackerStep step = tracker.update(frame.stamp, r.objects, T_world_lidar);
     const std::vector<std::size_t> inside = points_in_boxes(frame.cloud.points, frame.objects_gt);
     std::vector<bool> label_hit(frame.objects_gt.size(), false);
+    std::vector<int> best_track(frame.objects_gt.size(), -1);
+    std::vector<double> best_iou(frame.objects_gt.size(), 0.0);
     for (const Object3D& t : step.objects_lidar) {
       bool hit = false;
       for (std::size_t k = 0; k < frame.objects_gt.size(); ++k) {
-        if (frame.objects_gt[k].cls == ObjectClass::Boat && iou_bev(t.box, frame.objects_gt[k].box) > 0.0) {
+        const double iou = frame.objects_gt[k].cls == ObjectClass::Boat ? iou_bev(t.box, frame.objects_gt[k].box) : 0.0;
+        if (iou > 0.0) {
           hit = true;
           label_hit[k] = true;
+          if (iou > best_iou[k]) {
+            best_iou[k] = iou;
+            best_track[k] = t.id;
+          }
         }
       }
       overlaps[t.id] = overlaps[t.id] || hit;
       ++reports[t.id];
+      if (dump) {
+        double det_score = -1.0;
+        for (std::size_t d = 0; d < step.detection_track_ids.size(); ++d) {
+          if (step.detection_track_ids[d] == t.id) det_score = r.objects[d].score;
+        }
+        const Vec3 c_world = T_world_lidar * t.box.center;
+        char buf[256];
+        std::snprintf(buf, sizeof(buf), "  f%zu world (%.1f, %.1f, %.1f) lxwxh %.1fx%.1fx%.1f yaw %.2f track_score %.2f det_score %.2f on ",
+                      f, c_world.x(), c_world.y(), c_world.z(), t.box.size.x(), t.box.size.y(), t.box.size.z(), t.box.yaw,
+                      t.score, det_score);
+        lines[t.id].push_back(buf + semantics_in(frame, t.box));
+      }
     }
     for (std::size_t k = 0; k < frame.objects_gt.size(); ++k) {
       const Object3D& o = frame.objects_gt[k];
@@ -86,6 +133,11 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
       out.moving_tracked += label_hit[k];
       moving_seen.insert(o.id);
       if (label_hit[k]) moving_hit.insert(o.id);
+      if (best_track[k] >= 0) {
+        const auto last = moving_last_track.find(o.id);
+        if (last != moving_last_track.end() && last->second != best_track[k]) ++out.moving_id_switches;
+        moving_last_track[o.id] = best_track[k];
+      }
     }
     ++out.frames;
   }
@@ -94,6 +146,10 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
     if (!hit) {
       ++out.false_tracks;
       out.false_track_frames += reports[id];
+      if (dump) {
+        std::printf("false track %d (seed %zu, %zu reports):\n", id, seed, reports[id]);
+        for (const std::string& l : lines[id]) std::printf("%s\n", l.c_str());
+      }
     }
   }
   out.moving_ids = moving_seen.size();
@@ -108,9 +164,9 @@ double seconds(double fallback) {
 
 void print(const char* name, const TrackRun& r) {
   std::printf("[ harbour tracks, %s ] %zu frames, %zu tracks, %zu false (%zu reports); moving boats: %zu / %zu "
-              "label-frames tracked, %zu / %zu boats; moored: %zu / %zu label-frames\n",
+              "label-frames tracked, %zu / %zu boats, %zu id switches; moored: %zu / %zu label-frames\n",
               name, r.frames, r.tracks, r.false_tracks, r.false_track_frames, r.moving_tracked, r.moving,
-              r.moving_ids_tracked, r.moving_ids, r.moored_tracked, r.moored);
+              r.moving_ids_tracked, r.moving_ids, r.moving_id_switches, r.moored_tracked, r.moored);
 }
 
 // Tracks start from every boat detection (high_score 0: the worst case for false tracks; the
@@ -127,7 +183,8 @@ TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
   print("continuation_max_width 1 m", before);
   EXPECT_GT(r.moving, 500u);
   EXPECT_EQ(r.moving_ids, 5u);
-  // Measured at 30 s: 7 false tracks (31 reports) against 12 (42) with 1 m.
+  // Measured at 30 s: 7 false tracks (31 reports) against 12 (42) with 1 m. With
+  // max_static_fraction 0.8 (off in the preset): 6 (17) against 8 (19).
   EXPECT_LE(r.false_tracks, 7u);
   EXPECT_LT(r.false_tracks, before.false_tracks);
   // Every moving boat is still tracked; measured 316 / 588 label-frames against 321 / 588.
@@ -135,6 +192,24 @@ TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
   EXPECT_GE(static_cast<double>(r.moving_tracked), 0.97 * static_cast<double>(before.moving_tracked));
   RecordProperty("false_tracks", std::to_string(r.false_tracks));
   RecordProperty("moving_tracked", std::to_string(r.moving_tracked));
+}
+
+// Seeds 1-3 (LIOTRACK_HARBOUR_SEEDS=1 to run; LIOTRACK_DETECTION_SIM_SECONDS sets the length,
+// LIOTRACK_HARBOUR_HIGH_SCORE the tracker's birth threshold, default 0; LIOTRACK_HARBOUR_STATIC
+// the detector's max_static_fraction, default the preset's 1 = off): prints the numbers of
+// docs/detection.md's seed table; LIOTRACK_HARBOUR_DUMP=1 also prints every false track.
+TEST(DetectionHarbourTracks, SeedsTable) {
+  const char* on = std::getenv("LIOTRACK_HARBOUR_SEEDS");
+  if (!on || on[0] != '1') GTEST_SKIP() << "set LIOTRACK_HARBOUR_SEEDS=1";
+  const char* hs = std::getenv("LIOTRACK_HARBOUR_HIGH_SCORE");
+  const double high_score = hs ? std::atof(hs) : 0.0;
+  for (const std::size_t seed : {1u, 2u, 3u}) {
+    ClassicalDetectorConfig dc = classical_detector_preset("harbour");
+    if (const char* e = std::getenv("LIOTRACK_HARBOUR_STATIC")) dc.max_static_fraction = std::atof(e);  // e.g. 0.8
+    const TrackRun r = run_harbour(seconds(60.0), dc, high_score, seed);
+    const std::string name = "seed " + std::to_string(seed);
+    print(name.c_str(), r);
+  }
 }
 
 }  // namespace

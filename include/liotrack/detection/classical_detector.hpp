@@ -21,7 +21,9 @@
 // max_object_extent are structure: no box, and their voxels are marked in the memory. A
 // classified cluster thinner than continuation_max_width whose long axis runs on into
 // background voxels (any long-lived voxel with continuation_static) within
-// continuation_length is a piece of a wall cut out by occlusion and is dropped. The detector
+// continuation_length is a piece of a wall cut out by occlusion and is dropped. A classified
+// cluster with more than max_static_fraction of its points in long-lived voxels is static and
+// is dropped (harbour preset; off by default, so parked cars stay). The detector
 // is stateful (the memory and a sweep counter that fills Object3D::frame): one detector per
 // sensor stream, sweeps in time order; reset() starts a new stream.
 
@@ -59,6 +61,7 @@ struct ClassicalDetectorConfig {
   double continuation_offset = 0.3;  ///< m, lateral tolerance of that continuation
   double continuation_max_width = 0.3;  ///< m, only clusters this thin (one face) are tested
   bool continuation_static = false;  ///< the continuation may be any long-lived voxel, not only background
+  double max_static_fraction = 1.0;  ///< classified clusters with more of their points in long-lived voxels are dropped (>= 1: off)
   bool level_with_pose = false;      ///< work in the gravity-levelled LiDAR frame when a pose is given
   bool keep_unknown = false;         ///< also report clusters no rule accepts (Unknown, score 0)
   double min_score = 0.0;            ///< detections scoring less are dropped
@@ -80,6 +83,7 @@ struct ClassicalDetectorConfig {
     v("continuation_offset", continuation_offset, "m, lateral tolerance of the wall-continuation test");
     v("continuation_max_width", continuation_max_width, "m, widest cluster the wall-continuation test applies to");
     v("continuation_static", continuation_static, "continuation into any long-lived voxel (quay walls)");
+    v("max_static_fraction", max_static_fraction, "classified clusters with more points in long-lived voxels are dropped (>= 1: off)");
     v("level_with_pose", level_with_pose, "level the sweep with the pose's roll and pitch");
     v("keep_unknown", keep_unknown, "report unclassified clusters too");
     v("min_score", min_score, "detections scoring less are dropped");
@@ -110,6 +114,7 @@ struct DetectionResult {
   std::size_t num_structures = 0;         ///< clusters larger than max_object_extent
   std::size_t num_background_clusters = 0;  ///< clusters rejected as background
   std::size_t num_wall_pieces = 0;        ///< classified clusters rejected as continuing a background wall
+  std::size_t num_static = 0;             ///< classified clusters rejected as static (max_static_fraction)
   DetectionTiming timing;
 };
 
