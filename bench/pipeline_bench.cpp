@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -253,6 +254,13 @@ ScenarioConfig scene_config(const std::string& scene, double frames) {
   sc.duration = frames / sc.rate;
   // Short runs (tests): the ego still waits among the crossing traffic for most of the run.
   if (sc.scene == SceneKind::Intersection) sc.ego_stop_duration = std::min(sc.ego_stop_duration, 0.6 * sc.duration);
+  // Scene overrides for studies: LIOTRACK_SIM_SEED, LIOTRACK_SIM_DENSITY, LIOTRACK_SIM_SETBACK=min,max (m).
+  if (const char* v = std::getenv("LIOTRACK_SIM_SEED")) sc.seed = static_cast<std::size_t>(std::atoll(v));
+  if (const char* v = std::getenv("LIOTRACK_SIM_DENSITY")) sc.traffic_density = std::atof(v);
+  if (const char* v = std::getenv("LIOTRACK_SIM_SETBACK")) {
+    sc.building_setback_min = std::atof(v);
+    if (const char* comma = std::strchr(v, ',')) sc.building_setback_max = std::atof(comma + 1);
+  }
   return sc;
 }
 

@@ -9,6 +9,7 @@ namespace liotrack {
 
 void CorridorConfig::validate() const {
   require(k_steps >= 0, "k_steps", "must be >= 0");
+  require(std::isfinite(map_latency) && map_latency >= 0.0, "map_latency", "must be finite and >= 0");
   require(std::isfinite(margin) && margin >= 0.0 && margin < 5.0, "margin", "must be in [0, 5) m");
   require(std::isfinite(max_coast) && max_coast >= 0.0, "max_coast", "must be >= 0 s");
   require(std::isfinite(max_extrapolation) && max_extrapolation >= 0.0, "max_extrapolation", "must be >= 0 s");

@@ -75,4 +75,15 @@ void LabelledMap::insert(const PointCloud& sweep, const std::vector<std::uint8_t
   cloud_.append(part);
 }
 
+void LabelledMap::mark_removed_online(std::size_t begin, std::span<const std::uint8_t> flags) {
+  if (begin > removed_online_.size() || flags.size() > removed_online_.size() - begin) {
+    throw std::out_of_range("LabelledMap::mark_removed_online: points [" + std::to_string(begin) + ", " +
+                            std::to_string(begin + flags.size()) + ") of a map of " +
+                            std::to_string(removed_online_.size()));
+  }
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    if (flags[i] != 0) removed_online_[begin + i] = 1;
+  }
+}
+
 }  // namespace liotrack

@@ -1,6 +1,7 @@
 #include "liotrack/pipeline/lio_track.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <map>
 #include <stdexcept>
 
@@ -62,6 +63,12 @@ struct LioTrack::Impl {
   std::vector<std::uint8_t> removed_copy;
   bool have_sweep = false;
   LioTrackTiming timing;
+  struct MapRange {  // one sweep's points in the labelled map, awaiting the latency check
+    double stamp;
+    std::size_t begin;
+    std::size_t end;
+  };
+  std::deque<MapRange> pending;
 
   Impl(const LioTrackConfig& c, const Calibration& cal, WarningSink s)
       : cfg(c), calib(cal), sink(std::move(s)), odom(odometry_config(c), cal, sink), tracker(c.tracker, sink),
@@ -238,7 +245,10 @@ struct LioTrack::Impl {
 
     // 5. The labelled world map at the final pose.
     if (have_sweep) {
+      const std::size_t begin = map.size();
       map.insert(sweep_copy, removed_copy, out.T_world_lidar, f.stamp, f.index);
+      if (latency_check_on()) pending.push_back({f.stamp, begin, map.size()});
+      check_pending(f.stamp);
       timing.map = w.lap();
     }
     frame = nullptr;
@@ -249,7 +259,38 @@ struct LioTrack::Impl {
 
   Smoother& odom_smoother() { return odom.smoother(); }
 
+  [[nodiscard]] bool latency_check_on() const {
+    return cfg.corridor.online && cfg.corridor.map_latency > 0.0 && tracking_on();
+  }
+  // The map's second online check: the sweeps captured map_latency ago (all of them at the
+  // end of the run) against the corridors of the tracks that are dynamic now.
+  void check_pending(std::optional<double> now) {
+    const auto due = [&] { return !pending.empty() && (!now || *now - pending.front().stamp >= cfg.corridor.map_latency - 1e-9); };
+    if (!due()) return;
+    // Corridors that reach the sweeps due (their ends extrapolated by max_extrapolation; 1 s
+    // of slack for the points' capture times within a sweep).
+    const double t_lo = pending.front().stamp - cfg.corridor.max_extrapolation - 1.0;
+    const double t_hi = (now ? *now - cfg.corridor.map_latency : pending.back().stamp) + cfg.corridor.max_extrapolation + 1.0;
+    std::vector<ObjectCorridor> dynamic;
+    for (const auto& [id, c] : corridors) {
+      if (!corridor.dynamic(c.moving_updates) || c.points.empty()) continue;
+      if (c.points.back().t < t_lo || c.points.front().t > t_hi) continue;
+      dynamic.push_back(c);
+    }
+    while (due()) {
+      const MapRange r = pending.front();
+      pending.pop_front();
+      if (dynamic.empty() || r.end == r.begin) continue;
+      const std::size_t n = r.end - r.begin;
+      const std::vector<std::uint8_t> flags =
+          corridor.filter_map(std::span<const Vec3>(map.cloud().points).subspan(r.begin, n),
+                              std::span<const double>(map.times()).subspan(r.begin, n), dynamic);
+      map.mark_removed_online(r.begin, flags);
+    }
+  }
+
   void finish(LioTrackResult& r) {
+    check_pending(std::nullopt);
     r.corridors.clear();
     for (const auto& [id, c] : corridors) r.corridors.push_back(c);
     r.map = map.cloud();

@@ -36,11 +36,12 @@ struct PipelineRun {
   double ape = 0.0;  // m, translation RMSE, SE(3)-aligned
 };
 
-PipelineRun run_mode(CouplingMode mode) {
+PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency) {
   const SimDataset& data = intersection();
   LioTrackConfig cfg;
   cfg.odometry = odometry_preset("default");
   cfg.joint.coupling = mode;
+  cfg.corridor.map_latency = map_latency;
   PipelineRun r;
   r.result = run_lio_track(data, cfg);
   Trajectory gt;
@@ -57,6 +58,7 @@ PipelineRun run_mode(CouplingMode mode) {
 TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
   const PipelineRun none = run_mode(CouplingMode::None);
   const PipelineRun full = run_mode(CouplingMode::Full);
+  const PipelineRun at_capture = run_mode(CouplingMode::Full, 0.0);
   const LioTrackResult& r = full.result;
   ASSERT_EQ(r.trajectory.size(), intersection().size());
   ASSERT_EQ(r.tracks_world.size(), intersection().size());
@@ -67,20 +69,30 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
   const MapCleaningResult on = map_cleaning(r, CleaningMode::Online);
   const MapCleaningResult off = map_cleaning(r, CleaningMode::Offline);
   const MapCleaningResult both = map_cleaning(r, CleaningMode::Both);
-  std::printf("APE none %.4f full %.4f; online PR %.4f RR %.4f; offline PR %.4f RR %.4f; both PR %.4f RR %.4f\n",
-              none.ape, full.ape, on.preservation_rate, on.rejection_rate, off.preservation_rate, off.rejection_rate,
-              both.preservation_rate, both.rejection_rate);
+  const MapCleaningResult cap = map_cleaning(at_capture.result, CleaningMode::Online);
+  std::printf("APE none %.4f full %.4f; online PR %.4f RR %.4f (at capture only: PR %.4f RR %.4f); offline PR %.4f "
+              "RR %.4f; both PR %.4f RR %.4f\n",
+              none.ape, full.ape, on.preservation_rate, on.rejection_rate, cap.preservation_rate, cap.rejection_rate,
+              off.preservation_rate, off.rejection_rate, both.preservation_rate, both.rejection_rate);
   int coupled = 0;
   for (const int c : r.num_coupled) coupled += c;
   EXPECT_GT(coupled, 0);  // the rule admitted objects
-  // Limits: the measured values (offline PR 0.9858, RR 0.9507; online PR 0.9964, RR 0.6893;
-  // APE none 0.0433 m, full 0.0444 m) less a margin of 0.005 on PR, 0.03 on RR; the full
-  // coupling is 1.1 mm worse here (60 sweeps, decimated), allowed up to 3 mm.
+  // Limits: the measured values (offline PR 0.9858, RR 0.9513; online with the 1 s map latency
+  // PR 0.9856, RR 0.9440; online at capture only PR 0.9964, RR 0.6882; APE none 0.0401 m, full
+  // 0.0396 m) less a margin of 0.005 on PR, 0.03 on RR; the full coupling may be up to 3 mm
+  // worse here (60 sweeps, decimated: it was 1.1 mm worse before the GNSS start velocity).
   EXPECT_GE(off.preservation_rate, 0.980);
   EXPECT_GE(off.rejection_rate, 0.920);
-  EXPECT_GE(on.preservation_rate, 0.991);
-  EXPECT_GE(on.rejection_rate, 0.659);
-  EXPECT_GT(off.rejection_rate, on.rejection_rate);  // offline also removes stops and track starts
+  EXPECT_GE(on.preservation_rate, 0.980);
+  EXPECT_GE(on.rejection_rate, 0.914);
+  EXPECT_GE(cap.preservation_rate, 0.991);
+  EXPECT_GE(cap.rejection_rate, 0.659);
+  // The latency check removes the first k updates of the tracks that turned dynamic; offline
+  // also removes stops before a track was known to move and the track starts.
+  EXPECT_GT(on.rejection_rate, cap.rejection_rate + 0.2);
+  EXPECT_GE(off.rejection_rate, on.rejection_rate);
+  // The map latency changes neither the ego nor the tracks.
+  EXPECT_EQ(at_capture.ape, full.ape);
   EXPECT_LE(full.ape, none.ape + 0.003);
   EXPECT_LT(full.ape, 0.06);
 }

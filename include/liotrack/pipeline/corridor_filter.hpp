@@ -10,7 +10,9 @@
 //            it moved (stop-and-go at a junction, the paper's Fig. 4); beyond the corridor's
 //            ends (before the track was born, after it was lost) the end box moves on with the
 //            end segment's velocity (Eq. 1) for max_extrapolation s. Online filtering cannot
-//            remove a stop that came before the track was known to move.
+//            remove a stop that came before the track was known to move. The accumulated map
+//            checks each sweep once more map_latency s later (a fixed lag, as the smoother's
+//            window): the first k updates of a track that turned dynamic since then go too.
 // "In motion" is the corridor's own test (ESKF speed above moving_speed), not the tracker's
 // fast/slow class: pedestrians rarely exceed the fast threshold (2 m/s) but do move.
 
@@ -34,6 +36,10 @@ struct CorridorConfig {
   double max_coast = 0.5;      ///< s, online: tracks not updated for longer are not used
   double max_extrapolation = 1.0;   ///< s, offline: a corridor reaches this far before/after its ends (CLAV)
   double max_gap = 1.0;        ///< s, offline: longer gaps between corridor points are not bridged
+  /// s, online: the accumulated map checks each sweep's points once more, this long after
+  /// capture, against the corridors known by then (the tracks that turned dynamic in the
+  /// meantime; 0 = at capture only). The registration input is filtered at capture either way.
+  double map_latency = 1.0;
 
   template <class V>
   void fields(V& v) {
@@ -46,6 +52,7 @@ struct CorridorConfig {
     v("max_coast", max_coast, "s, online: age of the last update of a track used");
     v("max_extrapolation", max_extrapolation, "s, offline: reach beyond the corridor's ends");
     v("max_gap", max_gap, "s, offline: longest gap bridged by interpolation");
+    v("map_latency", map_latency, "s, online: delay of the map's second corridor check (0 = none)");
   }
   void validate() const;
 };

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "liotrack/core/config.hpp"
@@ -50,6 +51,11 @@ class LabelledMap {
   /// must have the same fields (PointCloud::append); std::logic_error otherwise.
   void insert(const PointCloud& sweep, const std::vector<std::uint8_t>& removed_online, const SE3& T_world_lidar,
               double stamp, std::size_t frame);
+
+  /// Marks points [begin, begin + flags.size()) as removed online where flags[i] != 0 (the
+  /// corridor decision of a sweep made once the map latency has passed). std::out_of_range
+  /// when the range is outside the map.
+  void mark_removed_online(std::size_t begin, std::span<const std::uint8_t> flags);
 
   /// World points with the input's fields (label, intensity, ...); `time` is left empty.
   [[nodiscard]] const PointCloud& cloud() const { return cloud_; }
