@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <limits>
 
 #include <vector>
@@ -203,6 +205,13 @@ TEST(CorridorConfig, RejectsBadValues) {
   c = {};
   c.max_gap = 0.0;
   EXPECT_THROW(c.validate(), ConfigError);
+  c = {};
+  c.map_latency = -0.5;
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.map_latency = std::nan("");
+  EXPECT_THROW(c.validate(), ConfigError);
+  c.map_latency = 0.0;  // off
+  EXPECT_NO_THROW(c.validate());
 }
 
 }  // namespace

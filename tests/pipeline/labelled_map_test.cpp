@@ -71,6 +71,25 @@ TEST(LabelledMap, NonFiniteTimeFallsBackToTheStampAndCopiesAreDeep) {
   EXPECT_EQ(map.size(), 3u);  // the original's counts did not see the copy's insert
 }
 
+TEST(LabelledMap, MarkRemovedOnlineSetsFlagsInARangeAndNeverClearsThem) {
+  LabelledMapConfig cfg;
+  cfg.voxel = 1.0;
+  LabelledMap map(cfg);
+  PointCloud sweep;
+  for (int i = 0; i < 5; ++i) sweep.points.push_back(Vec3(2.5 + i, 0.5, 0.5));  // five voxels
+  map.insert(sweep, {0, 1, 0, 0, 0}, SE3(), 1.0, 0);
+  ASSERT_EQ(map.size(), 5u);
+  const std::vector<std::uint8_t> flags{1, 0, 0};
+  map.mark_removed_online(2, flags);  // points 2, 3, 4: only 2 is set
+  EXPECT_EQ(map.removed_online(), (std::vector<std::uint8_t>{0, 1, 1, 0, 0}));
+  const std::vector<std::uint8_t> zeros{0, 0};
+  map.mark_removed_online(1, zeros);  // a zero flag leaves a removed point removed
+  EXPECT_EQ(map.removed_online(), (std::vector<std::uint8_t>{0, 1, 1, 0, 0}));
+  map.mark_removed_online(5, {});  // an empty range at the end is fine
+  EXPECT_THROW(map.mark_removed_online(4, zeros), std::out_of_range);
+  EXPECT_THROW(map.mark_removed_online(6, {}), std::out_of_range);
+}
+
 TEST(LabelledMapConfig, RejectsBadValues) {
   LabelledMapConfig c;
   c.voxel = 0.0;
