@@ -382,8 +382,19 @@ SolveSummary Smoother::solve() {
     return summary;
   }
   ceres::Solver::Options options;
-  options.linear_solver_type =
-      m.config.linear_solver == LinearSolver::Sparse ? ceres::SPARSE_NORMAL_CHOLESKY : ceres::DENSE_NORMAL_CHOLESKY;
+  options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  if (m.config.linear_solver == LinearSolver::Sparse) {
+    // Sparse Cholesky with the best library this Ceres has; a Ceres built without any sparse
+    // library (not Debian's, which has SuiteSparse) solves dense instead of failing.
+    for (const auto lib : {ceres::SUITE_SPARSE, ceres::EIGEN_SPARSE, ceres::ACCELERATE_SPARSE}) {
+      if (ceres::IsSparseLinearAlgebraLibraryTypeAvailable(lib)) {
+        options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+        options.sparse_linear_algebra_library_type = lib;
+        break;
+      }
+    }
+    summary.dense_fallback = options.linear_solver_type != ceres::SPARSE_NORMAL_CHOLESKY;
+  }
   options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
   options.max_num_iterations = m.config.max_iterations;
   options.max_solver_time_in_seconds = m.config.max_solver_time;

@@ -103,6 +103,47 @@ TEST(Smoother, SolvesPosesThroughTheManifoldAndMarginalizesAtTheOptimum) {
   EXPECT_EQ(s.num_factors(), 1U);
 }
 
+TEST(Smoother, SparseAndDenseSolversReachTheSameOptimum) {
+  // A chain of 2D states, unary and between factors: the least-squares optimum by hand is the
+  // normal equations' solution; both linear solvers reach it.
+  Eigen::Vector2d sol[2][6];
+  const std::vector<std::string> x_name{"x0", "x1", "x2", "x3", "x4", "x5"};
+  for (int pass = 0; pass < 2; ++pass) {
+    SmootherConfig cfg;
+    cfg.linear_solver = pass == 0 ? LinearSolver::Dense : LinearSolver::Sparse;
+    cfg.function_tolerance = 1e-14;  // run LM to the optimum (its damping stops it ~1e-5 short otherwise)
+    cfg.parameter_tolerance = 1e-14;
+    cfg.max_iterations = 50;
+    Smoother s(cfg);
+    for (int i = 0; i < 6; ++i) {
+      s.add_vector_block(x_name[i], Eigen::Vector2d::Zero());
+      s.add_factor(unary(Eigen::Vector2d(i, -i), 2.0), {x_name[i]});
+      if (i > 0) s.add_factor(between(Eigen::Vector2d(1.5, -0.5), 0.5), {x_name[i - 1], x_name[i]});
+    }
+    const SolveSummary sum = s.solve();
+    ASSERT_TRUE(sum.usable);
+    EXPECT_FALSE(sum.dense_fallback);  // Debian's Ceres has SuiteSparse
+    for (int i = 0; i < 6; ++i) sol[pass][i] = s.vector(x_name[i]);
+  }
+  // Normal equations, per axis (the axes decouple): (I/4 + L/0.25) x = c/4 + D^T d / 0.25.
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(6, 6) / 4.0;
+  Eigen::MatrixXd b = Eigen::MatrixXd::Zero(6, 2);
+  for (int i = 0; i < 6; ++i) b.row(i) = Eigen::Vector2d(i, -i).transpose() / 4.0;
+  for (int i = 1; i < 6; ++i) {
+    H(i, i) += 4.0;
+    H(i - 1, i - 1) += 4.0;
+    H(i, i - 1) -= 4.0;
+    H(i - 1, i) -= 4.0;
+    b.row(i) += 4.0 * Eigen::Vector2d(1.5, -0.5).transpose();
+    b.row(i - 1) -= 4.0 * Eigen::Vector2d(1.5, -0.5).transpose();
+  }
+  const Eigen::MatrixXd x = H.ldlt().solve(b);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_LT((sol[0][i] - x.row(i).transpose()).norm(), 1e-7) << i;
+    EXPECT_LT((sol[1][i] - x.row(i).transpose()).norm(), 1e-7) << i;
+  }
+}
+
 TEST(Smoother, RejectsMismatchedFactors) {
   Smoother s;
   s.add_vector_block("v", Eigen::Vector3d::Zero());

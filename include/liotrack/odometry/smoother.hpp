@@ -63,6 +63,7 @@ struct SolveSummary {
   double initial_cost = 0.0;  ///< 1/2 sum rho(|r|^2)
   double final_cost = 0.0;
   bool usable = false;        ///< Ceres returned a usable solution
+  bool dense_fallback = false;  ///< sparse asked for, but this Ceres has no sparse library
   double time = 0.0;          ///< s
 };
 
