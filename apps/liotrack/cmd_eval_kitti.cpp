@@ -1,12 +1,14 @@
 // `liotrack eval kitti`: the real-data table of docs/benchmarks.md ("Real KITTI data") in one
 // command: odometry on sequence 0000 in three modes (stamps i * 0.1 s and raw stamps, de-skew
-// check, dropped sweeps), tracking on the ten sequences with OXTS, LIO and no poses. Writes
-// eval_kitti.json, tables.md and report/ (docs/kitti.md).
+// check, dropped sweeps), tracking on the ten sequences with OXTS, LIO and no poses, and the
+// camera-LiDAR obstacle tracker on the same sequence with real telemetry (`liotrack fuse
+// --kitti`'s code, eval_kitti.hpp). Writes eval_kitti.json, tables.md and report/ (docs/kitti.md).
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <numbers>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -28,6 +30,8 @@ struct EvalKittiConfig {
   /// (it covers the 10 Hz packets' stamp jitter, docs/kitti.md); the default 0.02 here is the
   /// preset before 2026-12-14, so the rows show what the change does; 0 = no rows
   double jitter_accel_noise = 0.02;
+  FusionRunConfig fusion = FusionRunConfig::kitti();  ///< the obstacle tracker (`fuse --kitti`'s preset); poses set per row
+  ObstacleEvalConfig fusion_evaluation = kitti_obstacle_evaluation();  ///< its scoring (40 m, four classes)
 
   template <class V>
   void fields(V& v) {
@@ -36,6 +40,8 @@ struct EvalKittiConfig {
     v("drop_length", drop_length, "consecutive sweeps dropped per run");
     v("parked_max_span", parked_max_span, "m, world span below which a labelled car is parked");
     v("jitter_accel_noise", jitter_accel_noise, "m/s^2/sqrt(Hz), accelerometer noise of the extra LIO rows, 0 = none");
+    v("fusion", fusion, "camera-LiDAR obstacle tracker (preset kitti; poses set per row)");
+    v("fusion_evaluation", fusion_evaluation, "scoring of the obstacles against the labelled boxes");
   }
   void validate() const {
     odometry.validate();
@@ -43,6 +49,8 @@ struct EvalKittiConfig {
     require(drop_length >= 1, "drop_length", "must be >= 1");
     require(parked_max_span > 0.0, "parked_max_span", "must be > 0");
     require(jitter_accel_noise >= 0.0, "jitter_accel_noise", "must be >= 0");
+    fusion.validate();
+    fusion_evaluation.validate();
   }
 };
 
@@ -113,6 +121,38 @@ json mot_json(const MotResult& r) {
   return j;
 }
 
+/// One row of the fusion table: the figures of docs/benchmarks.md, "Camera-LiDAR fusion".
+std::vector<std::string> fusion_row(const FusionEval& f) {
+  const ObstacleEvalRow& a = f.run.evaluation.all;
+  return {f.boxes,
+          f.poses,
+          std::to_string(a.labelled),
+          fmt_num(100.0 * a.recall(), 1),
+          std::to_string(a.tracked_objects) + " / " + std::to_string(a.objects),
+          std::to_string(a.obstacle_ids) + " / " + std::to_string(a.id_switches),
+          std::to_string(f.run.evaluation.reported_ids),
+          fmt_num(a.centre_median, 3) + " (" + fmt_num(a.centre_p90, 3) + ")",
+          fmt_num(a.length_median, 2) + " / " + fmt_num(a.width_median, 2),
+          fmt_num(a.heading_median * 180.0 / std::numbers::pi, 1),
+          fmt_num(f.ms_per_frame, 1)};
+}
+
+json fusion_json(const FusionEval& f) {
+  const ObstacleEvaluation& ev = f.run.evaluation;
+  json j{{"boxes", f.boxes},
+         {"poses", f.poses},
+         {"boxes_read", f.boxes_read},
+         {"frames", f.run.result.frames.size()},
+         {"skipped_frames", f.run.result.skipped_frames},
+         {"obstacle_ids", f.run.result.histories.size()},
+         {"reported_ids", ev.reported_ids},
+         {"ms_per_frame", f.ms_per_frame},
+         {"all", obstacle_row_json(ev.all)}};
+  for (const auto& r : ev.by_class) j["by_class"].push_back(obstacle_row_json(r));
+  for (const auto& r : ev.by_range) j["by_range"].push_back(obstacle_row_json(r));
+  return j;
+}
+
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream out(path);
   if (!out) throw InputError(path.string(), "cannot write the file");
@@ -128,7 +168,7 @@ void register_eval_kitti(CLI::App& parent) {
     std::vector<std::string> sequences;
     std::string odometry_sequence = "0000";
     std::size_t frames = 0;
-    bool no_tracking = false, no_report = false;
+    bool no_tracking = false, no_fusion = false, no_report = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = parent.add_subcommand("kitti", "the real-data table: odometry modes on 0000, tracking with OXTS/LIO/no poses");
@@ -138,7 +178,8 @@ void register_eval_kitti(CLI::App& parent) {
       ->delimiter(',');
   cmd->add_option("--odometry-sequence", o->odometry_sequence, "sequence with LiDAR sweeps")->capture_default_str();
   cmd->add_option("--frames", o->frames, "use the first N frames of every sequence (0 = all)");
-  cmd->add_flag("--no-tracking", o->no_tracking, "odometry only");
+  cmd->add_flag("--no-tracking", o->no_tracking, "no tracking rows");
+  cmd->add_flag("--no-fusion", o->no_fusion, "no camera-LiDAR fusion rows");
   cmd->add_flag("--no-report", o->no_report, "skip the HTML report");
   add_common_options(*cmd, o->common);
   add_config_help<EvalKittiConfig>(*cmd);
@@ -420,6 +461,47 @@ void register_eval_kitti(CLI::App& parent) {
                                         "MOTA oxts", "MOTA none"};
       md += "Per sequence (world frame with OXTS poses against the sensor frame):\n\n" + markdown(ph, prows) + "\n";
       rep.tables.push_back({"Tracking per sequence", ph, prows});
+    }
+
+    // ---- Camera-LiDAR fusion on the odometry sequence: `liotrack fuse --kitti` with the label_02
+    // 2D boxes and the PointRCNN ones (each written to COCO JSON and read back), with the
+    // telemetry (OXTS lat/lon/alt + attitude -> UTM -> NED) and with the OXTS poses.
+    if (!o->no_fusion) {
+      const fs::path box_dir = out_dir / "fusion";
+      fs::create_directories(box_dir);
+      std::vector<std::vector<std::string>> frows;
+      for (const std::string boxes : {"labels", "pointrcnn"}) {
+        for (const std::string poses : {"telemetry", "oxts"}) {
+          spdlog::info("eval kitti: fusion {}, boxes {}, poses {}", seq, boxes, poses);
+          FusionEval f = evaluate_fusion_kitti(root, seq, o->frames, boxes, poses, cfg.fusion, cfg.fusion_evaluation,
+                                               box_dir, warnings);
+          J["fusion"][boxes + "/" + poses] = fusion_json(f);
+          frows.push_back(fusion_row(f));
+          if (boxes == "labels" && poses == "telemetry") {  // the report's obstacle figures
+            rep.obstacles.frame = "NED (telemetry)";
+            for (const auto& [id, h] : f.run.result.histories) {
+              report::ObstacleSeries s;
+              s.id = id;
+              for (const auto& x : h.samples) {
+                s.samples.push_back({x.t, x.position.x(), x.position.y(), x.heading, x.width, x.length});
+              }
+              rep.obstacles.obstacles.push_back(std::move(s));
+            }
+            for (const StampedPose& p : f.run.result.platform.poses()) {
+              const Mat3 R = p.T_world_body.rotation().matrix();
+              rep.obstacles.platform.push_back({p.t, p.T_world_body.translation().x(), p.T_world_body.translation().y(),
+                                                std::atan2(R(1, 0), R(0, 0))});
+            }
+          }
+        }
+      }
+      const std::vector<std::string> fh{"boxes", "poses", "samples", "found %", "objects tracked", "ids / id switches",
+                                        "obstacle ids", "centre median (p90) m", "length / width error median m",
+                                        "heading median deg", "ms/frame"};
+      md += "## Camera-LiDAR fusion on KITTI " + seq + " (objects within " +
+            fmt_num(cfg.fusion_evaluation.max_range, 0) + " m; M = " +
+            std::to_string(cfg.fusion.tracker.merger.num_sweeps) + " sweeps)\n\n" + markdown(fh, frows) + "\n";
+      rep.tables.push_back({"Camera-LiDAR fusion on KITTI " + seq, fh, frows});
     }
 
     write_file(out_dir / "eval_kitti.json", J.dump(2));

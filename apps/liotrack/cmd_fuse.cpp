@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "eval_kitti.hpp"
 #include "liotrack/fusion/fusion_run.hpp"
 #include "liotrack/fusion/obstacle_evaluation.hpp"
 #include "liotrack/fusion/obstacle_io.hpp"
@@ -56,31 +57,9 @@ FuseConfig preset(bool kitti) {
   FuseConfig c;
   if (kitti) {
     c.fusion = FusionRunConfig::kitti();
-    c.evaluation.max_range = 40.0;
-    c.evaluation.classes = {"Car", "Van", "Pedestrian", "Cyclist"};
-    c.evaluation.range_edges = {0.0, 10.0, 20.0, 30.0, 40.0};
+    c.evaluation = kitti_obstacle_evaluation();
   }
   return c;
-}
-
-// Labels (KITTI label_02 through the data set, DontCare excluded) or PointRCNN detections with
-// an image box, as COCO boxes with image_id = frame index.
-std::vector<Detection2D> boxes_of(const KittiTrackingDataset& data, bool labels) {
-  std::vector<Detection2D> out;
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    const Frame f = data.frame(i);
-    for (const Object3D& o : labels ? f.objects_gt : f.detections) {
-      if (o.cls == ObjectClass::DontCare || !o.image_box) continue;
-      Detection2D d;
-      d.image_id = static_cast<int>(i);
-      d.bbox = *o.image_box;
-      d.score = o.score;
-      d.category = std::string(to_string(o.cls));
-      d.track_id = labels ? o.id : -1;
-      out.push_back(d);
-    }
-  }
-  return out;
 }
 
 // The nearest pose of a TUM trajectory within max_dt of the frame's stamp.
@@ -160,22 +139,6 @@ void add_rows(const ObstacleEvaluation& ev, std::vector<std::vector<std::string>
   for (const auto& r : ev.by_range) add(r);
 }
 
-nlohmann::json row_json(const ObstacleEvalRow& r) {
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  return {{"name", r.name},
-          {"labelled", r.labelled},
-          {"matched", r.matched},
-          {"recall", r.recall()},
-          {"objects", r.objects},
-          {"tracked_objects", r.tracked_objects},
-          {"obstacle_ids", r.obstacle_ids},
-          {"id_switches", r.id_switches},
-          {"centre_error_m", {{"median", num(r.centre_median)}, {"mean", num(r.centre_mean)}, {"p90", num(r.centre_p90)}}},
-          {"heading_error_deg_median", num(r.heading_median * 180.0 / std::numbers::pi)},
-          {"length_error_m_median", num(r.length_median)},
-          {"width_error_m_median", num(r.width_median)}};
-}
-
 }  // namespace
 
 void register_fuse(CLI::App& app) {
@@ -223,16 +186,15 @@ void register_fuse(CLI::App& app) {
       if (o->boxes == "pointrcnn") kc.detections = KittiDetectionSource::PointRcnn;
       auto k = std::make_unique<KittiTrackingDataset>(o->kitti, o->sequence, kc, warn);
       if (o->boxes.empty()) o->boxes = "labels";
-      fs::path json = o->boxes;
-      if (o->boxes == "labels" || o->boxes == "pointrcnn") {
-        json = out / ("boxes_" + o->boxes + ".json");
-        write_coco_detections(json, boxes_of(*k, o->boxes == "labels"));
+      if (o->boxes == "labels" || o->boxes == "pointrcnn") {  // written to COCO JSON and read back
+        index.emplace(kitti_coco_round_trip(*k, o->boxes == "labels", out / ("boxes_" + o->boxes + ".json"), warn));
+      } else {
+        const Camera& cam = *k->calibration().camera;
+        CocoReadOptions ro;
+        ro.image_width = cam.width;
+        ro.image_height = cam.height;
+        index.emplace(read_coco_detections(o->boxes, ro, warn));
       }
-      const Camera& cam = *k->calibration().camera;
-      CocoReadOptions ro;
-      ro.image_width = cam.width;
-      ro.image_height = cam.height;
-      index.emplace(read_coco_detections(json, ro, warn));
       data = std::move(k);
     } else {
       data = std::make_unique<SimLayoutDataset>(o->sim, warn);
@@ -248,11 +210,11 @@ void register_fuse(CLI::App& app) {
     // Poses and the run; the observer keeps the labels and the overlay frame.
     std::optional<Trajectory> tum;
     if (o->poses == "telemetry") {
-      cfg.fusion.poses = PoseSource::Telemetry;
+      cfg.fusion.poses = liotrack::PoseSource::Telemetry;
     } else if (o->poses == "oxts" || o->poses == "ground_truth") {
-      cfg.fusion.poses = PoseSource::GroundTruth;
+      cfg.fusion.poses = liotrack::PoseSource::GroundTruth;
     } else if (o->poses == "none") {
-      cfg.fusion.poses = PoseSource::Sensor;
+      cfg.fusion.poses = liotrack::PoseSource::Sensor;
     } else {
       tum = read_tum(o->poses);
     }
@@ -297,8 +259,8 @@ void register_fuse(CLI::App& app) {
     std::optional<ObstacleEvaluation> ev;
     if (has_labels) {
       ev = evaluate_obstacles(r.frames, labels, cfg.evaluation);
-      nlohmann::json e = {{"all", row_json(ev->all)},
-                          {"moving", row_json(ev->moving)},
+      nlohmann::json e = {{"all", obstacle_row_json(ev->all)},
+                          {"moving", obstacle_row_json(ev->moving)},
                           {"label_velocity", label_velocity},
                           {"reported", ev->reported},
                           {"reported_ids", ev->reported_ids},
@@ -307,9 +269,10 @@ void register_fuse(CLI::App& app) {
         e["false_moving_reports"] = ev->false_moving_reports;
         e["false_moving_ids"] = ev->false_moving_ids;
         e["false_moving_coasting"] = ev->false_moving_coasting;
+        e["misplaced_moving_reports"] = ev->misplaced_moving_reports;
       }
-      for (const auto& row : ev->by_class) e["by_class"].push_back(row_json(row));
-      for (const auto& row : ev->by_range) e["by_range"].push_back(row_json(row));
+      for (const auto& row : ev->by_class) e["by_class"].push_back(obstacle_row_json(row));
+      for (const auto& row : ev->by_range) e["by_range"].push_back(obstacle_row_json(row));
       summary["evaluation"] = e;
     }
     {
@@ -328,7 +291,7 @@ void register_fuse(CLI::App& app) {
       rep.command_line = command_line();
       rep.config_yaml = dump_yaml(cfg);
       rep.version = LIOTRACK_GIT_DESCRIBE;
-      rep.obstacles.frame = cfg.fusion.poses == PoseSource::Telemetry ? "NED (telemetry)" : "world";
+      rep.obstacles.frame = cfg.fusion.poses == liotrack::PoseSource::Telemetry ? "NED (telemetry)" : "world";
       for (const auto& [id, h] : r.histories) {
         report::ObstacleSeries s;
         s.id = id;
@@ -349,8 +312,9 @@ void register_fuse(CLI::App& app) {
     if (ev) {
       std::printf("%s", TextTable{header, rows}.render().c_str());
       if (label_velocity) {
-        std::printf("false moving reports: %zu (ids %zu), coasting %zu\n", ev->false_moving_reports,
-                    ev->false_moving_ids.size(), ev->false_moving_coasting);
+        std::printf("false moving reports: %zu (ids %zu), coasting %zu; moving boats' tracks off their label: %zu\n",
+                    ev->false_moving_reports, ev->false_moving_ids.size(), ev->false_moving_coasting,
+                    ev->misplaced_moving_reports);
       } else {
         std::printf("false moving reports: n/a (the labels carry no velocity)\n");
       }

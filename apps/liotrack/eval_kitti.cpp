@@ -8,6 +8,8 @@
 #include <ctime>
 
 #include "liotrack/core/stopwatch.hpp"
+#include "liotrack/core/errors.hpp"
+#include "liotrack/io/coco_json.hpp"
 #include "liotrack/io/kitti_dataset.hpp"
 #include "liotrack/odometry/lio_odometry.hpp"
 #include "liotrack/report/timing.hpp"
@@ -89,6 +91,7 @@ ParkedCarResult parked_car_consistency(const std::vector<std::vector<Object3D>>&
     }
   }
   std::vector<double> rms;
+  std::vector<std::pair<int, double>> per_track;
   for (const auto& [id, c] : centres) {
     if (c.size() < 2) continue;
     double span = 0.0;  // brute force: the largest pairwise distance
@@ -101,8 +104,10 @@ ParkedCarResult parked_car_consistency(const std::vector<std::vector<Object3D>>&
     double sq = 0.0;
     for (const Vec3& p : c) sq += (p - mean).squaredNorm();
     rms.push_back(std::sqrt(sq / static_cast<double>(c.size())));
+    per_track.emplace_back(id, rms.back());
   }
   ParkedCarResult r;
+  r.per_track = std::move(per_track);
   r.tracks = rms.size();
   r.median_rms = median_of(rms);
   return r;
@@ -125,8 +130,15 @@ OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset, 
     cpu_ms.push_back(1e3 * (cpu_seconds() - cpu0));
     ms.push_back(1e3 * step.timing.total);
     lio += step.lio ? 1 : 0;
+    // The labels of this frame go to the world with the pose of this frame's sweep, the one
+    // trajectory() holds at the frame's stamp; a skipped sweep has none (OdometryStep then
+    // repeats the previous sweep's pose, which is not this frame's).
     labels.push_back(frame.objects_gt);
-    poses.emplace_back(step.T_world_lidar);
+    if (step.status == OdometryStatus::Skipped) {
+      poses.emplace_back(std::nullopt);
+    } else {
+      poses.emplace_back(step.T_world_lidar);
+    }
     if (frame.T_world_lidar_gt) {
       if (!T_est_gt) T_est_gt = step.T_world_lidar * frame.T_world_lidar_gt->inverse();
       if (e.reference.empty() || frame.stamp > e.reference.poses().back().t) {
@@ -207,6 +219,90 @@ TrackingEval evaluate_tracking(const std::filesystem::path& root, const std::vec
   }
   if (!all.empty()) out.combined = evaluate_mot(all, mot, warnings);
   return out;
+}
+
+std::vector<Detection2D> kitti_image_boxes(const KittiTrackingDataset& data, bool labels) {
+  std::vector<Detection2D> out;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Frame f = data.frame(i);
+    for (const Object3D& o : labels ? f.objects_gt : f.detections) {
+      if (o.cls == ObjectClass::DontCare || !o.image_box) continue;
+      Detection2D d;
+      d.image_id = static_cast<int>(i);
+      d.bbox = *o.image_box;
+      d.score = o.score;
+      d.category = std::string(to_string(o.cls));
+      d.track_id = labels ? o.id : -1;
+      out.push_back(d);
+    }
+  }
+  return out;
+}
+
+std::vector<Detection2D> kitti_coco_round_trip(const KittiTrackingDataset& data, bool labels,
+                                               const std::filesystem::path& json, const WarningSink& warnings) {
+  if (!data.calibration().camera) throw std::invalid_argument("kitti_coco_round_trip: the data set has no camera");
+  write_coco_detections(json, kitti_image_boxes(data, labels));
+  const Camera& cam = *data.calibration().camera;
+  CocoReadOptions ro;
+  ro.image_width = cam.width;
+  ro.image_height = cam.height;
+  return read_coco_detections(json, ro, warnings);
+}
+
+ObstacleEvalConfig kitti_obstacle_evaluation() {
+  ObstacleEvalConfig c;
+  c.max_range = 40.0;
+  c.classes = {"Car", "Van", "Pedestrian", "Cyclist"};
+  c.range_edges = {0.0, 10.0, 20.0, 30.0, 40.0};
+  return c;
+}
+
+nlohmann::json obstacle_row_json(const ObstacleEvalRow& r) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  return {{"name", r.name},
+          {"labelled", r.labelled},
+          {"matched", r.matched},
+          {"recall", r.recall()},
+          {"objects", r.objects},
+          {"tracked_objects", r.tracked_objects},
+          {"obstacle_ids", r.obstacle_ids},
+          {"id_switches", r.id_switches},
+          {"centre_error_m", {{"median", num(r.centre_median)}, {"mean", num(r.centre_mean)}, {"p90", num(r.centre_p90)}}},
+          {"heading_error_deg_median", num(r.heading_median * 180.0 / std::numbers::pi)},
+          {"length_error_m_median", num(r.length_median)},
+          {"width_error_m_median", num(r.width_median)}};
+}
+
+FusionEval evaluate_fusion_kitti(const std::filesystem::path& root, const std::string& sequence, std::size_t max_frames,
+                                 const std::string& boxes, const std::string& poses, FusionRunConfig config,
+                                 const ObstacleEvalConfig& evaluation, const std::filesystem::path& json_dir,
+                                 const WarningSink& warnings) {
+  if (boxes != "labels" && boxes != "pointrcnn") {
+    throw std::invalid_argument("evaluate_fusion_kitti: boxes must be labels or pointrcnn, not '" + boxes + "'");
+  }
+  if (poses == "telemetry") {
+    config.poses = liotrack::PoseSource::Telemetry;
+  } else if (poses == "oxts") {
+    config.poses = liotrack::PoseSource::GroundTruth;
+  } else {
+    throw std::invalid_argument("evaluate_fusion_kitti: poses must be telemetry or oxts, not '" + poses + "'");
+  }
+  KittiDatasetConfig kc;
+  kc.max_frames = max_frames;
+  if (boxes == "pointrcnn") kc.detections = KittiDetectionSource::PointRcnn;
+  const KittiTrackingDataset data(root, sequence, kc, warnings);
+  const std::vector<Detection2D> read =
+      kitti_coco_round_trip(data, boxes == "labels", json_dir / ("boxes_" + boxes + ".json"), warnings);
+  const DetectionIndex index(read);
+  FusionEval e;
+  e.boxes = boxes;
+  e.poses = poses;
+  e.boxes_read = read.size();
+  e.run = track_and_evaluate(data, config, evaluation, warnings, &index);
+  const std::size_t n = e.run.result.frames.size();
+  e.ms_per_frame = n ? 1e3 * e.run.result.total_timing.total() / static_cast<double>(n) : 0.0;
+  return e;
 }
 
 double heading_change_deg(const std::filesystem::path& root, const std::string& sequence, std::size_t max_frames) {

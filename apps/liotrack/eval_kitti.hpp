@@ -3,16 +3,21 @@
 // Odometry on one sequence with LiDAR sweeps (0000) in several modes and variants (stamps
 // i * 0.1 s or the raw drive's packet stamps, de-skew on/off, sweeps dropped), each scored
 // against the OXTS poses; tracking in the world frame (OXTS or LIO poses) and in the sensor
-// frame on every sequence with detections. docs/kitti.md describes every figure.
+// frame on every sequence with detections; the camera-LiDAR obstacle tracker with real
+// telemetry (the helpers `liotrack fuse --kitti` uses too). docs/kitti.md describes every figure.
 
 #include <filesystem>
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "liotrack/eval/mot_metrics.hpp"
 #include "liotrack/eval/trajectory_metrics.hpp"
+#include "liotrack/fusion/fusion_evaluation.hpp"
 #include "liotrack/geometry/point_cloud.hpp"
 #include "liotrack/io/dataset.hpp"
 #include "liotrack/io/kitti_dataset.hpp"
@@ -52,6 +57,7 @@ class FrameSubsetDataset : public Dataset {
 struct ParkedCarResult {
   double median_rms = kEvalNaN;  ///< m
   std::size_t tracks = 0;
+  std::vector<std::pair<int, double>> per_track;  ///< (label id, RMS m) of the parked tracks, increasing id
 };
 [[nodiscard]] ParkedCarResult parked_car_consistency(const std::vector<std::vector<Object3D>>& labels_lidar,
                                                      const std::vector<std::optional<SE3>>& T_world_lidar,
@@ -73,7 +79,10 @@ struct OdometryEval {
   PointCloud map;                   ///< the local map at the end
 };
 
-/// Runs LioOdometry over every frame of `dataset` and scores it; `name` names the row.
+/// Runs LioOdometry over every frame of `dataset` and scores it; `name` names the row. The
+/// parked-car consistency moves each frame's labels with the estimated pose of that frame's
+/// sweep (the pose `estimate` holds at the frame's stamp); frames whose sweep was skipped
+/// (OdometryStatus::Skipped) and frames left out of `dataset` (dropped sweeps) contribute none.
 [[nodiscard]] OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset,
                                              const OdometryConfig& config, const WarningSink& warnings);
 
@@ -99,6 +108,47 @@ struct TrackingEval {
                                              std::size_t max_frames, const std::string& poses,
                                              const Trajectory* lio_poses, const WarningSink& warnings,
                                              KittiTimestamps stamps = KittiTimestamps::Period);
+
+// ---- Camera-LiDAR fusion on KITTI (shared with `liotrack fuse --kitti`).
+
+/// The 2D boxes of a KITTI sequence as COCO boxes with image_id = frame index: the label_02
+/// boxes (`labels`, track_id = the label's id) or the image boxes of the data set's detections
+/// (KittiDatasetConfig::detections); DontCare and objects without an image box left out.
+[[nodiscard]] std::vector<Detection2D> kitti_image_boxes(const KittiTrackingDataset& data, bool labels);
+
+/// kitti_image_boxes written to `json` (COCO results layout) and read back through
+/// read_coco_detections, clipped to the camera image: the path a camera detector's output takes.
+/// InputError when the file cannot be written or read; std::invalid_argument without a camera.
+[[nodiscard]] std::vector<Detection2D> kitti_coco_round_trip(const KittiTrackingDataset& data, bool labels,
+                                                             const std::filesystem::path& json,
+                                                             const WarningSink& warnings);
+
+/// The scoring of KITTI obstacles (docs/benchmarks.md, "Camera-LiDAR fusion"): Car, Van,
+/// Pedestrian, Cyclist with an image box within 40 m, range bins of 10 m.
+[[nodiscard]] ObstacleEvalConfig kitti_obstacle_evaluation();
+
+/// One row of an ObstacleEvaluation as JSON (NaN as null; heading in deg): `fuse`'s
+/// summary.json and eval_kitti.json.
+[[nodiscard]] nlohmann::json obstacle_row_json(const ObstacleEvalRow& row);
+
+/// One run of the camera-LiDAR obstacle tracker on a KITTI sequence, scored.
+struct FusionEval {
+  std::string boxes;       ///< "labels" or "pointrcnn"
+  std::string poses;       ///< "telemetry" (OXTS lat/lon/alt + attitude -> UTM -> NED) or "oxts"
+  std::size_t boxes_read = 0;  ///< 2D boxes read back from the COCO file
+  EvaluatedFusion run;     ///< frames, histories, platform, labels, evaluation
+  double ms_per_frame = 0.0;  ///< FusionTiming::total per frame (wall, without reading the data)
+};
+
+/// `liotrack fuse --kitti root --sequence seq --boxes B --poses P` as a function: the boxes
+/// through kitti_coco_round_trip (file `json_dir`/boxes_<boxes>.json), `config.poses` from
+/// `poses`, scored with `evaluation`. `boxes`: labels | pointrcnn; `poses`: telemetry | oxts
+/// (std::invalid_argument otherwise).
+[[nodiscard]] FusionEval evaluate_fusion_kitti(const std::filesystem::path& root, const std::string& sequence,
+                                               std::size_t max_frames, const std::string& boxes,
+                                               const std::string& poses, FusionRunConfig config,
+                                               const ObstacleEvalConfig& evaluation,
+                                               const std::filesystem::path& json_dir, const WarningSink& warnings);
 
 /// Total absolute heading change of a sequence's OXTS packets (the first `max_frames`, 0 = all),
 /// deg: the sum of |yaw steps| (how much the ego car turns).

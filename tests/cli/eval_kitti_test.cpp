@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <map>
+
 #include "cli_testing.hpp"
 #include "eval_kitti.hpp"
 #include "testing/testing.hpp"
@@ -85,6 +88,11 @@ TEST(EvalKitti, ParkedCarConsistencyByHand) {
   // Car 1: centres (10, 0.1), (10, -0.1): RMS from the mean 0.1. Van 4: 0. Median of {0, 0.1}.
   EXPECT_EQ(r.tracks, 2u);
   EXPECT_NEAR(r.median_rms, 0.05, 1e-12);
+  ASSERT_EQ(r.per_track.size(), 2u);
+  EXPECT_EQ(r.per_track[0].first, 1);
+  EXPECT_NEAR(r.per_track[0].second, 0.1, 1e-12);
+  EXPECT_EQ(r.per_track[1].first, 4);
+  EXPECT_NEAR(r.per_track[1].second, 0.0, 1e-12);
   // Without the pose of frame 1, every track has one observation.
   poses[1].reset();
   EXPECT_EQ(parked_car_consistency(labels, poses, 3.0).tracks, 0u);
@@ -101,6 +109,95 @@ TEST(EvalKitti, SpeedConsistencyByHand) {
   EXPECT_NEAR(rms, std::sqrt((0.0 + 0.25) / 2.0), 1e-12);
   // The stamps given, not the trajectory's: 0.2 s intervals double the reference.
   EXPECT_NEAR(speed_consistency_rms(t, {10.0, 10.0, 20.0}, {0.0, 0.2, 0.4}), std::sqrt((1.0 + 1.0) / 2.0), 1e-12);
+}
+
+/// A data set whose frame `index` carries `stamp` instead of its own (a sweep out of order).
+class RestampedDataset : public Dataset {
+ public:
+  RestampedDataset(const Dataset& base, std::size_t index, double stamp) : base_(base), index_(index), stamp_(stamp) {}
+  [[nodiscard]] const DatasetInfo& info() const override { return base_.info(); }
+  [[nodiscard]] const Calibration& calibration() const override { return base_.calibration(); }
+  [[nodiscard]] Frame frame(std::size_t i) const override {
+    Frame f = base_.frame(i);
+    if (i == index_) f.stamp = stamp_;
+    return f;
+  }
+
+ private:
+  const Dataset& base_;
+  std::size_t index_;
+  double stamp_;
+};
+
+/// The parked-car measure written out independently of parked_car_consistency: every frame's
+/// Car/Van labels moved to the world with the estimated pose whose stamp is the frame's (no
+/// pose with that stamp: the frame does not count); per id with >= 2 centres spanning < 3 m the
+/// RMS distance from their mean; the median (mean of the two middle values for an even count).
+/// Returns the median and the per-track RMS by increasing id.
+std::pair<double, std::vector<std::pair<int, double>>> brute_force_parked(const Dataset& data,
+                                                                         const Trajectory& estimate) {
+  std::map<int, std::vector<Vec3>> centres;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Frame f = data.frame(i);
+    const StampedPose* pose = nullptr;
+    for (const StampedPose& p : estimate.poses()) {
+      if (p.t == f.stamp) pose = &p;
+    }
+    if (pose == nullptr) continue;
+    for (const Object3D& o : f.objects_gt) {
+      if (o.cls == ObjectClass::Car || o.cls == ObjectClass::Van) centres[o.id].push_back(pose->T_world_body * o.box.center);
+    }
+  }
+  std::vector<double> rms;
+  std::vector<std::pair<int, double>> per_track;
+  for (const auto& [id, c] : centres) {
+    bool parked = c.size() >= 2;
+    for (const Vec3& a : c)
+      for (const Vec3& b : c) parked = parked && (a - b).norm() < 3.0;
+    if (!parked) continue;
+    Vec3 mean = Vec3::Zero();
+    for (const Vec3& p : c) mean += p / static_cast<double>(c.size());
+    double sq = 0.0;
+    for (const Vec3& p : c) sq += (p - mean).squaredNorm();
+    rms.push_back(std::sqrt(sq / static_cast<double>(c.size())));
+    per_track.emplace_back(id, rms.back());
+  }
+  if (rms.empty()) return {std::nan(""), {}};
+  std::sort(rms.begin(), rms.end());
+  const std::size_t n = rms.size();
+  return {n % 2 ? rms[n / 2] : 0.5 * (rms[n / 2 - 1] + rms[n / 2]), per_track};
+}
+
+TEST(EvalKitti, ParkedCarsUseThePoseOfEachLabelsSweepOnKitti0000) {
+  LIOTRACK_REQUIRE_KITTI(kitti);
+  const KittiTrackingDataset seq(kitti, "0000");  // all 154 frames: 11 parked cars
+  OdometryConfig cfg = odometry_preset("kitti");
+  cfg.mode = OdometryMode::LidarOnly;
+  // Dropped sweeps (frames 51-53 and 102-104 left out) and one sweep out of order: kept frame 75
+  // (original 78) stamped before kept frame 74, so the odometry skips it.
+  const FrameSubsetDataset dropped(seq, frames_without_drops(seq.size(), 2, 3));
+  ASSERT_EQ(dropped.size(), 148u);
+  ASSERT_EQ(dropped.frame(75).index, 78u);
+  const RestampedDataset data(dropped, 75, dropped.frame(74).stamp - 0.05);
+  const OdometryEval e = evaluate_odometry("test", data, cfg, {});
+  ASSERT_EQ(e.estimate.size(), 147u);  // the out-of-order sweep has no pose
+  const auto [median, per_track] = brute_force_parked(data, e.estimate);
+  ASSERT_EQ(per_track.size(), 11u);  // as with the OXTS poses over the whole sequence
+  EXPECT_EQ(e.parked.tracks, per_track.size());
+  EXPECT_NEAR(e.parked.median_rms, median, 1e-12);
+  ASSERT_EQ(e.parked.per_track.size(), per_track.size());
+  for (std::size_t t = 0; t < per_track.size(); ++t) {
+    EXPECT_EQ(e.parked.per_track[t].first, per_track[t].first);
+    EXPECT_NEAR(e.parked.per_track[t].second, per_track[t].second, 1e-12) << "car " << per_track[t].first;
+  }
+  // The measure sees the pose error it is for: the labels with the OXTS poses instead give
+  // another value (README: the OXTS positions carry their own ~0.03 m a frame).
+  Trajectory oxts;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const Frame f = data.frame(i);
+    if (i != 75) oxts.push_back(f.stamp, *f.T_world_lidar_gt);
+  }
+  EXPECT_GT(std::abs(brute_force_parked(data, oxts).first - median), 1e-4);
 }
 
 TEST(EvalKitti, ReducedRunOnKitti0000) {
@@ -150,6 +247,48 @@ TEST(EvalKitti, ReducedRunOnKitti0000) {
     EXPECT_GT(j["tracking"][k]["combined"]["Cyclist"]["hota"].get<double>(), 0.6) << k;
   }
   EXPECT_TRUE(j["checks"].contains("lidar_only_rpe1_m"));
+  // Camera-LiDAR fusion with the label_02 boxes (through the COCO JSON the command wrote) and
+  // the PointRCNN ones, with the telemetry (UTM -> NED) and the OXTS poses.
+  for (const char* k : {"labels/telemetry", "labels/oxts", "pointrcnn/telemetry", "pointrcnn/oxts"}) {
+    ASSERT_TRUE(j["fusion"].contains(k)) << k;
+    EXPECT_EQ(j["fusion"][k]["frames"].get<int>(), 30) << k;
+    EXPECT_GT(j["fusion"][k]["boxes_read"].get<int>(), 0) << k;
+  }
+  EXPECT_TRUE(fs::exists(out / "fusion" / "boxes_labels.json"));
+  const auto& ft = j["fusion"]["labels/telemetry"]["all"];
+  // The 4 labelled objects within 40 m are all tracked, the median bird's-eye centre error is
+  // within 0.25 m (measured 0.154 m; 0.168 m over all 154 frames, docs/benchmarks.md).
+  EXPECT_EQ(ft["objects"].get<int>(), 4);
+  EXPECT_EQ(ft["tracked_objects"].get<int>(), 4);
+  EXPECT_LT(ft["centre_error_m"]["median"].get<double>(), 0.25);
+  EXPECT_LT(ft["length_error_m_median"].get<double>(), 0.5);
+  // The same code as `liotrack fuse --kitti` (no second implementation): identical rows.
+  const fs::path fuse_out = dir / "fuse";
+  const ExeResult fr = run_exe("fuse --kitti " + kitti.string() + " --sequence 0000 --set fusion.max_frames=30 --out " +
+                                   fuse_out.string() + " --no-report -q",
+                               dir);
+  ASSERT_EQ(fr.code, 0) << fr.err;
+  const auto fj = nlohmann::json::parse(slurp(fuse_out / "summary.json"));
+  EXPECT_EQ(fj["evaluation"]["all"], j["fusion"]["labels/telemetry"]["all"]);
+  EXPECT_EQ(fj["evaluation"]["by_class"], j["fusion"]["labels/telemetry"]["by_class"]);
+  EXPECT_EQ(fj["evaluation"]["by_range"], j["fusion"]["labels/telemetry"]["by_range"]);
+}
+
+TEST(EvalKitti, FusionRejectsUnknownBoxesAndPoses) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  const FusionRunConfig fc = FusionRunConfig::kitti();
+  const ObstacleEvalConfig ec = kitti_obstacle_evaluation();
+  EXPECT_THROW((void)evaluate_fusion_kitti(dir, "0000", 0, "yolo", "telemetry", fc, ec, dir, {}), std::invalid_argument);
+  EXPECT_THROW((void)evaluate_fusion_kitti(dir, "0000", 0, "labels", "gps", fc, ec, dir, {}), std::invalid_argument);
+  // Valid choices on a folder without KITTI data: the data set's InputError naming the file.
+  try {
+    (void)evaluate_fusion_kitti(dir, "0000", 0, "labels", "oxts", fc, ec, dir, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("training"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ec.max_range, 40.0);
+  EXPECT_EQ(ec.classes, (std::vector<std::string>{"Car", "Van", "Pedestrian", "Cyclist"}));
 }
 
 TEST(EvalKitti, MissingDataFolderIsAnError) {
