@@ -58,11 +58,17 @@ void register_run(CLI::App& app) {
     if (preset == "auto") preset = (kind == InputKind2::Kitti || kind == InputKind2::KittiRaw) ? "kitti" : "default";
     cfg.odometry = odometry_preset(preset);
     apply_scene_preset(o->input, cfg.input);
-    if (o->input.sim_scene == "harbour") cfg.detector = classical_detector_preset("harbour");  // boats on water
+    // Boats on water: the harbour detector, and a tracker that reports only boats seen moving
+    // (pier edges, quay walls and moored boats never become tracks; docs/detection.md).
+    const bool harbour = o->input.sim_scene == "harbour";
+    if (harbour) cfg.detector = classical_detector_preset("harbour");
+    const auto classical_tracking = [harbour] {
+      return harbour ? TrackerConfig::harbour(TrackerMethod::LioTrack) : classical_tracker_config();
+    };
     if (o->detections == "dataset" || o->detections == "auto") {
       cfg.input.kitti.detections = KittiDetectionSource::PointRcnn;
     }
-    if (o->detections == "classical") cfg.tracking = classical_tracker_config();
+    if (o->detections == "classical") cfg.tracking = classical_tracking();
     if (!resolve_config(cfg, o->common)) return;
 
     const auto warnings = log_warnings("run");
@@ -77,7 +83,7 @@ void register_run(CLI::App& app) {
       // on top of them).
       ro.detections = "classical";
       RunConfig with_classical = cfg;
-      with_classical.tracking = classical_tracker_config();
+      with_classical.tracking = classical_tracking();
       load_config(with_classical, o->common.config_files, o->common.sets);
       cfg.tracking = with_classical.tracking;
       spdlog::info("run: the data set has no 3D detections; tracking objects of the classical detector");

@@ -56,6 +56,22 @@ Vec6 finite_difference(const SE3& T_a, const SE3& T_b, double dt) {
   return T_a.between(T_b).log() / dt;
 }
 
+// Motion confirmation (ClassTrackingConfig::motion_*), at an update at t with the posterior
+// velocity v (the corridor still ends at the previous update): the track has left its birth
+// detection, the filter says it moves, and its positions over the last motion_window updates
+// moved along v by the share motion_consistency of what v predicts.
+bool passes_motion_test(const Track& tr, double t, const Vec3& v, const ClassTrackingConfig& p) {
+  const Vec2 p_now = tr.pose().translation().head<2>();
+  const Vec2 v_xy = v.head<2>();
+  const double speed = v_xy.norm();
+  if ((p_now - tr.p_birth.head<2>()).norm() <= p.motion_displacement || speed <= p.motion_speed) return false;
+  const auto w = static_cast<std::size_t>(p.motion_window);
+  if (tr.corridor.size() < w) return false;
+  const CorridorPoint& then = tr.corridor[tr.corridor.size() - w];
+  const double along = (p_now - then.T_world_obj.translation().head<2>()).dot(v_xy / speed);
+  return along >= p.motion_consistency * speed * (t - then.t);
+}
+
 }  // namespace
 
 struct Tracker::Prepared {
@@ -182,6 +198,7 @@ Track Tracker::start_track(const Prepared& det, double t) {
     tr.size = BoxSizeFilter(det.box.size, p.size_obs_sigma);
   }
   tr.T_world_last = tr.pose();
+  tr.p_birth = det.box.center;
   tr.status = tr.hits >= p.min_hits ? TrackStatus::Confirmed : TrackStatus::Tentative;
   tr.corridor.push_back({tr.pose(), tr.box(), t, false});
   return tr;
@@ -230,6 +247,10 @@ void Tracker::update_track(Track& tr, const Prepared& det, double t) {
   if (tr.hits >= p.min_hits) tr.status = TrackStatus::Confirmed;
   const Vec3 v = tr.velocity(config_.frame_period);
   if (tr.motion_class.update(v.norm(), p.fast_speed_enter, p.fast_speed_exit)) ++tr.moving_updates;
+  if (p.motion_updates > 0 && !tr.motion_confirmed) {
+    tr.motion_streak = passes_motion_test(tr, t, v, p) ? tr.motion_streak + 1 : 0;
+    tr.motion_confirmed = tr.motion_streak >= p.motion_updates;
+  }
   tr.corridor.push_back({tr.pose(), tr.box(), t, tr.fast()});
   if (config_.max_corridor_length > 0 &&
       tr.corridor.size() > static_cast<std::size_t>(config_.max_corridor_length)) {
@@ -390,6 +411,7 @@ TrackerStep Tracker::update(double t, const std::vector<Object3D>& detections_li
     const bool report = (tr.status != TrackStatus::Tentative && current) ||
                         (config_.report_warmup && frame_ < p.min_hits && current);
     if (!report || tr.score_sum < p.report_score * tr.hits) continue;
+    if (p.motion_updates > 0 && !tr.motion_confirmed) continue;  // not seen moving yet
     Object3D o;
     o.frame = frame_;
     o.id = tr.id;

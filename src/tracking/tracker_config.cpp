@@ -51,6 +51,13 @@ void ClassTrackingConfig::validate(const char* prefix) const {
   check(std::isfinite(high_score), p + "high_score", "must be finite");
   check(std::isfinite(low_score), p + "low_score", "must be finite");
   check(std::isfinite(report_score), p + "report_score", "must be finite");
+  check(motion_updates >= 0, p + "motion_updates", "must be >= 0");
+  check(std::isfinite(motion_displacement) && motion_displacement >= 0.0, p + "motion_displacement",
+        "must be finite and >= 0");
+  check(std::isfinite(motion_speed) && motion_speed >= 0.0, p + "motion_speed", "must be finite and >= 0");
+  check(motion_window >= 1, p + "motion_window", "must be >= 1");
+  check(std::isfinite(motion_consistency) && motion_consistency >= 0.0, p + "motion_consistency",
+        "must be finite and >= 0");
   nested(p + "eskf.", [&] { eskf.validate(); });
 }
 
@@ -92,6 +99,10 @@ void TrackerConfig::validate() const {
   pedestrian.validate("pedestrian");
   cyclist.validate("cyclist");
   other.validate("other");
+  for (const ClassTrackingConfig* k : {&car, &pedestrian, &cyclist, &other}) {
+    check(max_corridor_length == 0 || k->motion_updates == 0 || max_corridor_length >= k->motion_window,
+          "max_corridor_length", "must be 0 or >= motion_window of every class with motion confirmation");
+  }
 }
 
 const ClassTrackingConfig* TrackerConfig::for_class(ObjectClass cls) const {
@@ -165,6 +176,23 @@ TrackerConfig TrackerConfig::kitti_pointrcnn(TrackerMethod method) {
   c.pedestrian.high_score = 2.0;
   c.pedestrian.report_score = 2.0;
   c.other = c.car;
+  return c;
+}
+
+TrackerConfig TrackerConfig::harbour(TrackerMethod method) {
+  TrackerConfig c = preset(method);
+  if (method == TrackerMethod::Ab3dmot) return c;
+  // Chosen on the simulated harbour, seeds 1-3, 60 s (docs/detection.md, "Tracks in the
+  // harbour"): boats travel at 2-6 m/s; pier sides, quay-wall pieces and moored boats jitter
+  // with the changing view, and a partial view completed moves the box centre 1-3 m at once,
+  // but none of them keeps moving. Five tests in a row outlast such a jump inside the
+  // three-update window.
+  c.high_score = 0.0;
+  c.other.motion_updates = 5;
+  c.other.motion_displacement = 1.0;
+  c.other.motion_speed = 1.0;
+  c.other.motion_window = 3;
+  c.other.motion_consistency = 0.5;
   return c;
 }
 

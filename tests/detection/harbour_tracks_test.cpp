@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "liotrack/detection/classical_detector.hpp"
@@ -63,21 +64,28 @@ std::string semantics_in(const Frame& frame, const Box3& box) {
   return out;
 }
 
-TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double high_score, std::size_t seed = 1) {
+// The LIO-Track preset with tracks started from every boat detection (high_score 0): the
+// tracker the detector rules below were measured with.
+TrackerConfig plain_tracker() {
+  TrackerConfig tc = TrackerConfig::preset(TrackerMethod::LioTrack);
+  tc.high_score = 0.0;
+  return tc;
+}
+
+TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, const TrackerConfig& tc, std::size_t seed = 1) {
   ScenarioConfig sc = scenario_preset(SceneKind::Harbour);
   sc.duration = duration;
   sc.seed = seed;
   sc.threads = 2;
   const Simulator sim(sc);
   ClassicalDetector detector(dc);
-  TrackerConfig tc = TrackerConfig::preset(TrackerMethod::LioTrack);
-  tc.high_score = high_score;
   Tracker tracker(tc);
   std::map<int, bool> overlaps;  // track id -> overlapped a boat label once
   std::map<int, std::size_t> reports;
   std::set<int> moving_seen, moving_hit;
   std::map<int, int> moving_last_track;  // boat label id -> track id overlapping it best last time
   std::map<int, std::vector<std::string>> lines;  // track id -> one line per report (dump)
+  std::map<int, std::tuple<std::size_t, std::size_t, std::size_t, double>> per_boat;  // dump: frames, tracked, first, range
   const bool dump = dump_false_tracks();
   TrackRun out;
   for (std::size_t f = 0; f < sim.num_frames(); ++f) {
@@ -86,6 +94,19 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
     const SE3 T_world_lidar = sim.T_world_lidar(frame.stamp);
     const DetectionResult r = detector.detect(frame.cloud, T_world_lidar);
     const TrackerStep step = tracker.update(frame.stamp, r.objects, T_world_lidar);
+    if (dump) {
+      // Every update of every track, reported or not (the motion test's input).
+      for (const Track& tr : tracker.tracks()) {
+        if (tr.t_update != frame.stamp) continue;
+        const Vec3 p = tr.pose().translation();
+        const Vec3 v = tr.velocity(tc.frame_period);
+        char buf[200];
+        std::snprintf(buf, sizeof(buf), "  f%zu update: filtered (%.2f, %.2f) from birth %.2f m, speed %.2f m/s, streak %d%s",
+                      f, p.x(), p.y(), (p - tr.p_birth).head<2>().norm(), v.head<2>().norm(), tr.motion_streak,
+                      tr.motion_confirmed ? " confirmed" : "");
+        lines[tr.id].push_back(buf);
+      }
+    }
     const std::vector<std::size_t> inside = points_in_boxes(frame.cloud.points, frame.objects_gt);
     std::vector<bool> label_hit(frame.objects_gt.size(), false);
     std::vector<int> best_track(frame.objects_gt.size(), -1);
@@ -132,6 +153,12 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
       ++out.moving;
       out.moving_tracked += label_hit[k];
       moving_seen.insert(o.id);
+      if (dump) {
+        auto& [seen, hit, first, dist] = per_boat[o.id];
+        if (seen++ == 0) first = f;
+        hit += label_hit[k];
+        dist = o.box.center.head<2>().norm();
+      }
       if (label_hit[k]) moving_hit.insert(o.id);
       if (best_track[k] >= 0) {
         const auto last = moving_last_track.find(o.id);
@@ -151,6 +178,10 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, double 
         for (const std::string& l : lines[id]) std::printf("%s\n", l.c_str());
       }
     }
+  }
+  for (const auto& [id, b] : per_boat) {
+    std::printf("moving boat %d (seed %zu): %zu / %zu label-frames tracked, first f%zu, last range %.1f m\n", id, seed,
+                std::get<1>(b), std::get<0>(b), std::get<2>(b), std::get<3>(b));
   }
   out.moving_ids = moving_seen.size();
   out.moving_ids_tracked = moving_hit.size();
@@ -175,11 +206,11 @@ void print(const char* name, const TrackRun& r) {
 // run gives 12 false tracks, 321 / 588 moving and 600 / 1182 moored label-frames tracked.
 TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
   const double duration = seconds(30.0);
-  const TrackRun r = run_harbour(duration, classical_detector_preset("harbour"), 0.0);
+  const TrackRun r = run_harbour(duration, classical_detector_preset("harbour"), plain_tracker());
   print("preset", r);
   ClassicalDetectorConfig narrow = classical_detector_preset("harbour");
   narrow.continuation_max_width = 1.0;
-  const TrackRun before = run_harbour(duration, narrow, 0.0);
+  const TrackRun before = run_harbour(duration, narrow, plain_tracker());
   print("continuation_max_width 1 m", before);
   EXPECT_GT(r.moving, 500u);
   EXPECT_EQ(r.moving_ids, 5u);
@@ -194,19 +225,47 @@ TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
   RecordProperty("moving_tracked", std::to_string(r.moving_tracked));
 }
 
+// The harbour tracker (TrackerConfig::harbour: Boat tracks reported only once seen moving) on
+// the same 300 frames: no pier edge, quay wall or moored boat becomes a track.
+TEST(DetectionHarbourTracks, HarbourTrackerReportsNoStructure) {
+  const TrackRun r = run_harbour(seconds(30.0), classical_detector_preset("harbour"),
+                                 TrackerConfig::harbour(TrackerMethod::LioTrack));
+  print("harbour tracker", r);
+  EXPECT_GT(r.moving, 500u);
+  EXPECT_EQ(r.moving_ids, 5u);
+  EXPECT_EQ(r.false_tracks, 0u);
+  EXPECT_EQ(r.moving_ids_tracked, r.moving_ids);
+  // Measured 215 / 588 moving boat-frames (316 with plain_tracker(): the confirmation delay).
+  EXPECT_GE(r.moving_tracked, 215u);
+  RecordProperty("false_tracks", std::to_string(r.false_tracks));
+  RecordProperty("moving_tracked", std::to_string(r.moving_tracked));
+}
+
 // Seeds 1-3 (LIOTRACK_HARBOUR_SEEDS=1 to run; LIOTRACK_DETECTION_SIM_SECONDS sets the length,
 // LIOTRACK_HARBOUR_HIGH_SCORE the tracker's birth threshold, default 0; LIOTRACK_HARBOUR_STATIC
-// the detector's max_static_fraction, default the preset's 1 = off): prints the numbers of
-// docs/detection.md's seed table; LIOTRACK_HARBOUR_DUMP=1 also prints every false track.
+// the detector's max_static_fraction, default the preset's 1 = off; LIOTRACK_HARBOUR_MOTION
+// "updates,displacement,speed[,window,consistency]" the Boat motion confirmation, default 0 = off, "harbour" for
+// TrackerConfig::harbour): prints the numbers of docs/detection.md's seed tables;
+// LIOTRACK_HARBOUR_DUMP=1 also prints every false track.
 TEST(DetectionHarbourTracks, SeedsTable) {
   const char* on = std::getenv("LIOTRACK_HARBOUR_SEEDS");
   if (!on || on[0] != '1') GTEST_SKIP() << "set LIOTRACK_HARBOUR_SEEDS=1";
-  const char* hs = std::getenv("LIOTRACK_HARBOUR_HIGH_SCORE");
-  const double high_score = hs ? std::atof(hs) : 0.0;
+  TrackerConfig tc = plain_tracker();
+  if (const char* m = std::getenv("LIOTRACK_HARBOUR_MOTION")) {
+    if (std::string(m) == "harbour") {
+      tc = TrackerConfig::harbour(TrackerMethod::LioTrack);
+    } else {
+      ASSERT_GE(std::sscanf(m, "%d,%lf,%lf,%d,%lf", &tc.other.motion_updates, &tc.other.motion_displacement,
+                            &tc.other.motion_speed, &tc.other.motion_window, &tc.other.motion_consistency),
+                3)
+          << "LIOTRACK_HARBOUR_MOTION=updates,displacement,speed[,window,consistency]";
+    }
+  }
+  if (const char* hs = std::getenv("LIOTRACK_HARBOUR_HIGH_SCORE")) tc.high_score = std::atof(hs);
   for (const std::size_t seed : {1u, 2u, 3u}) {
     ClassicalDetectorConfig dc = classical_detector_preset("harbour");
     if (const char* e = std::getenv("LIOTRACK_HARBOUR_STATIC")) dc.max_static_fraction = std::atof(e);  // e.g. 0.8
-    const TrackRun r = run_harbour(seconds(60.0), dc, high_score, seed);
+    const TrackRun r = run_harbour(seconds(60.0), dc, tc, seed);
     const std::string name = "seed " + std::to_string(seed);
     print(name.c_str(), r);
   }

@@ -340,8 +340,9 @@ TEST(Tracker, ConfigErrorsNameTheField) {
   FieldCounter counter;
   TrackerConfig all;
   all.fields(counter);
-  // 9 top-level fields, ndd 2, ab3dmot 5, four class groups of 19 plus their ESKF's 9.
-  EXPECT_EQ(counter.n, 9 + 2 + 5 + 4 * (19 + 9));
+  // 9 top-level fields, ndd 2, ab3dmot 5, four class groups of 24 (5 of motion confirmation)
+  // plus their ESKF's 9.
+  EXPECT_EQ(counter.n, 9 + 2 + 5 + 4 * (24 + 9));
 }
 
 TEST(Tracker, ExternalVelocityHookReachesTheEskf) {

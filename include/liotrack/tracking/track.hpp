@@ -46,6 +46,9 @@ struct Track {
   double score_sum = 0.0;  ///< sum of the scores of its detections (mean: score_sum / hits)
   FastSlowState motion_class;  ///< fast/slow with hysteresis (slow: NDD, fast: pose difference)
   int backward_updates = 0;    ///< consecutive updates moving backwards (heading consistency)
+  Vec3 p_birth = Vec3::Zero(); ///< birth detection's centre in the tracking frame (motion confirmation)
+  int motion_streak = 0;       ///< consecutive updates that passed the motion test
+  bool motion_confirmed = false; ///< passed it motion_updates times in a row once (latched until death)
 
   std::variant<ObjectEskf, Ab3dmotFilter> filter;  ///< ESKF family, or the AB3DMOT baseline
   BoxSizeFilter size;                               ///< ESKF family only (AB3DMOT keeps it in x)

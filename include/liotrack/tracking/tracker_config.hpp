@@ -60,6 +60,20 @@ struct ClassTrackingConfig {
   double low_score = -1e9;     ///< detections scoring below max(this, global) are dropped
   double report_score = -1e9;  ///< a track is reported only while the mean score of its detections
                                ///< is at least this (an online form of AB3DMOT's track filter)
+  // Motion confirmation (off while motion_updates is 0): a track is reported only once it has
+  // passed the motion test at motion_updates consecutive updates, and from then on until it
+  // dies, whatever it does. The test, bird's-eye in the tracking frame, at an update with
+  // filtered position p_k and velocity v_k: |p_k - p_birth| > motion_displacement (p_birth: the
+  // birth detection), |v_k| > motion_speed, and the filtered position over the last
+  // motion_window updates moved along v_k by at least motion_consistency * |v_k| * (t_k - t_k-w)
+  // (the velocity is borne out by the positions: a jump of the box centre, a partial view
+  // completed, makes the ESKF speed high for a while but not the displacement that follows).
+  // Static objects are never reported: meant for the world frame (with ego poses).
+  int motion_updates = 0;            ///< consecutive moving updates before the first report; 0 = off
+  double motion_displacement = 1.0;  ///< m, filtered position from the birth detection
+  double motion_speed = 1.0;         ///< m/s, filtered (ESKF) speed
+  int motion_window = 3;             ///< updates over which the displacement must bear out the speed
+  double motion_consistency = 0.5;   ///< fraction of |v| * dt the displacement must reach along v
   EskfConfig eskf;                   ///< motion and observation noise of the class
 
   template <class V>
@@ -83,6 +97,11 @@ struct ClassTrackingConfig {
     v("high_score", high_score, "class score from which detections start tracks (max with the global)");
     v("low_score", low_score, "class score below which detections are dropped (max with the global)");
     v("report_score", report_score, "smallest mean detection score of a reported track");
+    v("motion_updates", motion_updates, "consecutive moving updates before a track is reported, 0 = off");
+    v("motion_displacement", motion_displacement, "m, BEV distance from the birth detection that counts as moving");
+    v("motion_speed", motion_speed, "m/s, BEV filtered speed that counts as moving");
+    v("motion_window", motion_window, "updates over which the displacement must bear out the speed");
+    v("motion_consistency", motion_consistency, "fraction of speed * time the displacement must reach");
     v("eskf", eskf, "ESKF noise");
   }
   /// Throws ConfigError naming the field, prefixed with `prefix` ("car" -> "car.max_age").
@@ -145,6 +164,14 @@ struct TrackerConfig {
   /// pedestrian: high_score 2, report_score 2). ab3dmot keeps AB3DMOT's own values. The
   /// default of `liotrack track`; the library defaults stay those of preset().
   [[nodiscard]] static TrackerConfig kitti_pointrcnn(TrackerMethod method);
+
+  /// preset(method) for the classical detector's "harbour" preset on water (issue 12): Boat
+  /// (class group other) tracks start from every detection (high_score 0) and are reported
+  /// only once they have been seen moving (motion_updates 5, motion_displacement 1 m,
+  /// motion_speed 1 m/s, motion_window 3, motion_consistency 0.5): pier edges, quay walls and
+  /// moored boats do not become tracks. The other classes are preset(method)'s. ab3dmot is
+  /// returned as preset(ab3dmot). The tracker of `liotrack run --sim-scene harbour`.
+  [[nodiscard]] static TrackerConfig harbour(TrackerMethod method);
 };
 
 }  // namespace liotrack
