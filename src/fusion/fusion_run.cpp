@@ -91,7 +91,7 @@ FusionRunConfig FusionRunConfig::harbour() {
   c.tracker.measurement.vertical_resolution = 2.0;
   c.tracker.measurement.border_px = 8.0;
   c.telemetry.attitude.mode = AttitudeFilterMode::Complementary;
-  c.telemetry.attitude.tau = 0.5;
+  c.telemetry.attitude.tau = 2.0;  // s: gyro bias x tau against the filtered telemetry noise (docs/fusion.md)
   return c;
 }
 

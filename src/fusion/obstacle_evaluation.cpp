@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -167,6 +168,25 @@ ObstacleEvaluation evaluate_obstacles(std::span<const ObstacleFrame> frames,
                (obs[i]->position - (T * g->box.center).head<2>()).norm() <= config.match_distance;
       });
       if (near_moving) continue;
+      // Its box's ground-truth id (boxes from labels) names a moving label of this frame, or of
+      // the previous one when the label vanished (the simulator removes a boat while its last
+      // box is still in the image): a moving object's track more than match_distance off its
+      // label (a position error, counted apart), not static structure.
+      if (obs[i]->state == TrackState::Confirmed && obs[i]->label_track_id >= 0) {
+        const int id = obs[i]->label_track_id;
+        auto moving_id = [&](const std::vector<Object3D>& list) -> std::optional<bool> {
+          for (const Object3D& g : list) {
+            if (g.id == id) return speed_of(g) >= config.moving_speed;
+          }
+          return std::nullopt;
+        };
+        std::optional<bool> m = moving_id(labels[k]);
+        if (!m && k > 0) m = moving_id(labels[k - 1]);
+        if (m && *m) {
+          ++out.misplaced_moving_reports;
+          continue;
+        }
+      }
       if (obs[i]->state == TrackState::Coasting) {
         ++out.false_moving_coasting;  // a prediction, e.g. after its label vanished
       } else {

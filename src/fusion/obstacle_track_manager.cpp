@@ -1,5 +1,6 @@
 #include "liotrack/fusion/obstacle_track_manager.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -33,6 +34,25 @@ Mat5 measurement_noise(const ObstacleKalmanFilter& kf, const CompletedRect& r) {
   R(2, 2) += r.partial_width * r.partial_width;
   R(3, 3) += r.partial_length * r.partial_length;
   return R;
+}
+
+// The gate's offset of a partial view of a confirmed track. ObstacleTracker::refine gives the
+// update of a face seen squarely (seen fraction s) but shorter than the track a centre
+// uncertain by half the unexplained extent p = s * (track size - visible extent) along that
+// object axis a: any centre within p/2 of the track along a is as likely as the track's own
+// (the visible part may be any part of the hull), so the gate shrinks the offset's component
+// along a by up to p/2 before the Mahalanobis test. Without it a partial view of a boat longer
+// than the prior (a 14 m hull seen 8 m long) lies up to (size - visible)/2 from its track and
+// starts a second one (harbour seed 3). Not for boxes cut by the image border: their cluster
+// may be anything the frustum cut (a quay edge next to a moored boat), and complete_cut already
+// placed their centre.
+Vec2 partial_view_offset(const Vec2& d, const CompletedRect& c, const Vec2& size) {
+  const double pl = c.seen_length * std::max(0.0, size.x() - c.visible_length);
+  const double pw = c.seen_width * std::max(0.0, size.y() - c.visible_width);
+  const Vec2 a_len(std::cos(c.heading), std::sin(c.heading));
+  const Vec2 a_wid(-a_len.y(), a_len.x());
+  auto shrink = [](double v, double by) { return std::copysign(std::max(0.0, std::abs(v) - by), v); };
+  return shrink(d.dot(a_len), 0.5 * pl) * a_len + shrink(d.dot(a_wid), 0.5 * pw) * a_wid;
 }
 
 }  // namespace
@@ -96,8 +116,8 @@ void ObstacleTrackManager::update_motion(Track& tr, bool measured) {
   const Vec7& x = tr.kf.state();
   const Vec2 v = x.segment<2>(kVx);
   const double speed = v.norm();
+  const Mat2 Pv = tr.kf.covariance().block<2, 2>(kVx, kVx);
   if (measured) {
-    const Mat2 Pv = tr.kf.covariance().block<2, 2>(kVx, kVx);
     const bool significant = v.dot(Pv.ldlt().solve(v)) > config_.moving_chi2;
     const auto k = static_cast<std::size_t>(config_.displacement_samples);
     const Vec2 c = x.segment<2>(kX);
@@ -123,7 +143,11 @@ void ObstacleTrackManager::update_motion(Track& tr, bool measured) {
   // Orientation. A moving obstacle's length axis is its course: turn by a quarter when the
   // heading is closer to the course's normal (a track born from an end-on view), by a half
   // when it points backwards (Eq. 2 leaves the sign of psi open). A slow one keeps l >= w.
-  if (speed > config_.heading_speed) {
+  // The course is evidence only when the velocity is significant (chi-square(2) > moving_chi2,
+  // about 3 sigma: the course then within ~20 deg): a slow boat's noisy velocity just above
+  // heading_speed turned its track by a quarter, away from its own measurements (harbour seed 3).
+  const bool course_known = speed > config_.heading_speed && v.dot(Pv.ldlt().solve(v)) > config_.moving_chi2;
+  if (course_known) {
     const double course = std::atan2(v.y(), v.x());
     const double d = angle_diff_mod_pi(course, tr.kf.state()(kPsi));
     if (std::abs(d) > 0.25 * kPi) reorient(tr, d > 0 ? 0.5 * kPi : -0.5 * kPi);
@@ -202,14 +226,15 @@ std::vector<Obstacle> ObstacleTrackManager::step(double t, const std::vector<Obs
       // The measurement as this track would see it: completed along the track's axes.
       const Vec2 size(x(kL), x(kW));
       const Vec2 reference = tr.confirmed ? mj.prior.cwiseMax(size) : mj.prior;
-      const Vec2 center =
-          mj.prior.isZero() && !tr.confirmed
-              ? mj.completed.center
-              : centre_on_box(mj,
-                              complete_cut(complete_rect(mj.visible, mj.sensor_xy, reference, x(kPsi), mj.face_view),
-                                           mj.visible, mj.cut, mj.sensor_xy, mj.prior.cwiseMax(size)))
-                    .center;
-      const Vec2 d = center - x.segment<2>(kX);
+      Vec2 d = mj.completed.center - x.segment<2>(kX);
+      if (!mj.prior.isZero() || tr.confirmed) {
+        const CompletedRect c =
+            centre_on_box(mj, complete_cut(complete_rect(mj.visible, mj.sensor_xy, reference, x(kPsi), mj.face_view),
+                                           mj.visible, mj.cut, mj.sensor_xy, mj.prior.cwiseMax(size)));
+        d = c.center - x.segment<2>(kX);
+        if (!d.allFinite() || d.norm() > config_.max_distance) continue;
+        if (tr.confirmed && config_.partial_view_gate && !mj.truncated) d = partial_view_offset(d, c, size);
+      }
       if (!d.allFinite() || d.norm() > config_.max_distance) continue;
       const double d2 = d.dot(Sinv.solve(d));
       if (d2 <= config_.gate_chi2) cost(i, j) = d2;

@@ -62,6 +62,10 @@ void TelemetryConfig::validate() const {
   require(std::isfinite(position_sigma_acc) && position_sigma_acc >= 0.0, "position_sigma_acc",
           "must be finite and >= 0");
   require(std::isfinite(position_sigma) && position_sigma >= 0.0, "position_sigma", "must be finite and >= 0");
+  require(std::isfinite(velocity_sigma) && velocity_sigma >= 0.0, "velocity_sigma", "must be finite and >= 0");
+  require(std::isfinite(position_gate_chi2) && position_gate_chi2 >= 0.0, "position_gate_chi2",
+          "must be finite and >= 0");
+  require(position_max_rejections >= 1, "position_max_rejections", "must be >= 1");
 }
 
 SO3 axes_rotation(const std::string& axes) {
@@ -108,9 +112,18 @@ TelemetryProjector::TelemetryProjector(const TelemetryConfig& config)
     origin_ = to_utm(config_.origin_latitude, config_.origin_longitude);
     origin_altitude_ = config_.origin_altitude;
   }
+  if (config_.position_sigma_acc > 0.0) {
+    PositionFilterConfig pf;
+    pf.sigma_acc = config_.position_sigma_acc;
+    pf.sigma_velocity = config_.velocity_sigma;
+    pf.gate_chi2 = config_.position_gate_chi2;
+    pf.max_rejections = config_.position_max_rejections;
+    pf.max_gap = config_.max_gap;
+    position_filter_.emplace(pf);
+  }
 }
 
-std::optional<SE3> TelemetryProjector::T_ned_vessel(const GnssFix& fix, const WarningSink& sink) {
+std::optional<TelemetryProjector::Projected> TelemetryProjector::project(const GnssFix& fix, const WarningSink& sink) {
   if (!std::isfinite(fix.t) || !std::isfinite(fix.latitude) || !std::isfinite(fix.longitude) ||
       !std::isfinite(fix.altitude)) {
     warn(sink, describe(fix) + ": non-finite time, latitude, longitude or altitude; fix skipped");
@@ -149,7 +162,13 @@ std::optional<SE3> TelemetryProjector::T_ned_vessel(const GnssFix& fix, const Wa
   SO3 R = SO3::from_matrix(R_ned_vessel);
   // A bearing clockwise from true north becomes one from grid north: yaw_grid = yaw - gamma.
   if (config_.grid_yaw) R = SO3::rot_z(-p.convergence) * R;
-  return SE3(R, t_ned);
+  return Projected{SE3(R, t_ned), p.convergence};
+}
+
+std::optional<SE3> TelemetryProjector::T_ned_vessel(const GnssFix& fix, const WarningSink& sink) {
+  const auto P = project(fix, sink);
+  if (!P) return std::nullopt;
+  return P->T_ned_vessel;
 }
 
 bool TelemetryProjector::add(const GnssFix& fix, const WarningSink& sink) {
@@ -157,50 +176,28 @@ bool TelemetryProjector::add(const GnssFix& fix, const WarningSink& sink) {
     warn(sink, describe(fix) + ": not after the previous fix; skipped");
     return false;
   }
-  const auto T = T_ned_vessel(fix, sink);
-  if (!T) return false;
-  const SO3 R = filter_.update(fix.t, T->so3());
-  Vec3 p = T->translation();
-  if (config_.position_sigma_acc > 0.0) {
+  const auto P = project(fix, sink);
+  if (!P) return false;
+  const SO3 R = filter_.update(fix.t, P->T_ned_vessel.so3());
+  Vec3 p = P->T_ned_vessel.translation();
+  if (position_filter_) {
     // NED axes from the fix's east/north/up standard deviations.
     const Vec3 sigma = config_.position_sigma > 0.0
                            ? Vec3::Constant(config_.position_sigma)
                            : Vec3(fix.position_std.y(), fix.position_std.x(), fix.position_std.z());
-    p = filter_position(fix.t, p, sigma);
+    // The fix velocity is in true ENU (Doppler); the positions are on the UTM grid, whose north
+    // is gamma clockwise from true north: v_grid_ned = Rz(-gamma) R_ned_enu v_enu.
+    std::optional<Vec3> v_ned;
+    if (fix.velocity_enu && fix.velocity_enu->allFinite()) {
+      v_ned = SO3::rot_z(-P->convergence) * (ned_from_enu() * *fix.velocity_enu);
+    }
+    if (position_filter_->update(fix.t, p, sigma, v_ned) == PositionFixUse::Rejected) {
+      warn(sink, describe(fix) + ": position fails the telemetry filter's gate; its velocity used, its position not");
+    }
+    p = position_filter_->position();
   }
   trajectory_.push_back(fix.t, SE3(R, p));
   return true;
-}
-
-Vec3 TelemetryProjector::filter_position(double t, const Vec3& p, const Vec3& sigma) {
-  constexpr double kInitialSpeedSigma = 5.0;  // m/s
-  if (!position_t_ || t - *position_t_ > config_.max_gap || !sigma.allFinite() || !(sigma.minCoeff() > 0.0)) {
-    position_t_ = t;
-    position_ = p;
-    velocity_.setZero();
-    const double s = sigma.allFinite() && sigma.minCoeff() > 0.0 ? 1.0 : 0.0;
-    for (int k = 0; k < 3; ++k) position_P_.row(k) << s * sigma(k) * sigma(k), 0.0, kInitialSpeedSigma * kInitialSpeedSigma;
-    return p;
-  }
-  const double dt = t - *position_t_;
-  const double q = config_.position_sigma_acc * config_.position_sigma_acc;
-  for (int k = 0; k < 3; ++k) {
-    // Predict with F = [1 dt; 0 1], Q = q [dt^3/3 dt^2/2; dt^2/2 dt] (white acceleration).
-    double p00 = position_P_(k, 0), p01 = position_P_(k, 1), p11 = position_P_(k, 2);
-    const double x = position_(k) + dt * velocity_(k);
-    p00 += 2.0 * dt * p01 + dt * dt * p11 + q * dt * dt * dt / 3.0;
-    p01 += dt * p11 + q * dt * dt / 2.0;
-    p11 += q * dt;
-    // Update with the fix: H = [1 0], R = sigma^2.
-    const double S = p00 + sigma(k) * sigma(k);
-    const double k0 = p00 / S, k1 = p01 / S;
-    const double r = p(k) - x;
-    position_(k) = x + k0 * r;
-    velocity_(k) += k1 * r;
-    position_P_.row(k) << (1.0 - k0) * p00, (1.0 - k0) * p01, p11 - k1 * p01;
-  }
-  position_t_ = t;
-  return position_;
 }
 
 std::optional<SE3> TelemetryProjector::T_ned_vessel_at(double t, const WarningSink& sink) const {

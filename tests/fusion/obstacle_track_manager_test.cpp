@@ -173,3 +173,37 @@ TEST(ObstacleTrackManager, TimeGoingBackRestartsAndBadTimeThrows) {
 
 }  // namespace
 }  // namespace liotrack
+
+namespace liotrack {
+namespace {
+
+// A 14 m boat broadside 20 m ahead of the sensor (its long face seen squarely), tracked whole;
+// then only its right 8 m are seen (the rest hidden): the visible centre lies 3 m along the hull
+// from the track's. With partial_view_gate the offset within half the unexplained 6 m is
+// dropped and the view updates the track (same id, confirmed); without it the 3 m offset fails
+// the gate (d^2 = 9 / (P + R + completion_sigma^2) > 13.8) and the track coasts.
+TEST(ObstacleTrackManager, PartialViewOfAConfirmedTrackStaysOnIt) {
+  for (const bool gate : {true, false}) {
+    ObstacleTrackManagerConfig cfg;
+    cfg.partial_view_gate = gate;
+    ObstacleTrackManager mgr(cfg);
+    std::vector<Obstacle> out;
+    int k = 0;
+    for (; k < 10; ++k) out = mgr.step(0.1 * k, {meas_at(Vec2(0.0, 20.0), 0.0, ObjectClass::Boat, 14.0, 3.0)});
+    ASSERT_EQ(out.size(), 1u);
+    const int id = out[0].id;
+    EXPECT_NEAR(out[0].visible_length, 14.0, 0.05);
+    out = mgr.step(0.1 * k, {meas_at(Vec2(3.0, 20.0), 0.0, ObjectClass::Boat, 8.0, 3.0)});
+    const Obstacle* o = find(out, id);
+    ASSERT_NE(o, nullptr) << gate;
+    EXPECT_EQ(o->state, gate ? TrackState::Confirmed : TrackState::Coasting) << gate;
+    // A view 3 m beside the hull (across it) is no partial view along it: not associated.
+    out = mgr.step(0.1 * (k + 1), {meas_at(Vec2(0.0, 23.5), 0.0, ObjectClass::Boat, 8.0, 3.0)});
+    o = find(out, id);
+    ASSERT_NE(o, nullptr);
+    EXPECT_EQ(o->state, TrackState::Coasting) << gate;
+  }
+}
+
+}  // namespace
+}  // namespace liotrack

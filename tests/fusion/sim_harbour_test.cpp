@@ -23,11 +23,19 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// The 60 s harbour of seed 1 (the preset's), simulated once for the tests of this file.
+const SimDataset& harbour_seed1() {
+  static const SimDataset data = [] {
+    ScenarioConfig sc = scenario_preset(SceneKind::Harbour);
+    sc.duration = 60.0;
+    sc.threads = 2;
+    return SimDataset(simulate(sc));
+  }();
+  return data;
+}
+
 TEST(SimHarbour, GroundTruthPosesMeetTheHarbourFloors) {
-  ScenarioConfig sc = scenario_preset(SceneKind::Harbour);
-  sc.duration = 60.0;  // seed 1 (the preset's); seed 2 gives 0.40 m / 0.3 deg (docs/fusion.md)
-  sc.threads = 2;
-  const SimDataset data(simulate(sc));
+  const SimDataset& data = harbour_seed1();
   FusionRunConfig cfg = FusionRunConfig::harbour();
   cfg.poses = PoseSource::GroundTruth;
   std::size_t observed = 0;
@@ -57,9 +65,9 @@ TEST(SimHarbour, GroundTruthPosesMeetTheHarbourFloors) {
     heading.push_back(m.heading_error * 180.0 / std::numbers::pi);
   }
   EXPECT_GE(centre.size(), 400u);                 // measured 532
-  EXPECT_LE(median(centre), 0.5);                 // measured 0.274 m
+  EXPECT_LE(median(centre), 0.5);                 // measured 0.285 m
   EXPECT_LE(median(heading), 10.0);               // measured 0.21 deg
-  EXPECT_LE(e.all.centre_median, 0.5);            // all boats: measured 0.293 m over 666 samples
+  EXPECT_LE(e.all.centre_median, 0.5);            // all boats: measured 0.315 m over 689 samples
   EXPECT_LE(e.all.heading_median * 180.0 / std::numbers::pi, 10.0);
 
   // Every moving boat that comes within 35 m is tracked over most of its scored life with one
@@ -74,6 +82,29 @@ TEST(SimHarbour, GroundTruthPosesMeetTheHarbourFloors) {
     EXPECT_GE(static_cast<double>(o.matched), 0.6 * static_cast<double>(o.frames)) << "boat " << o.id;
   }
   EXPECT_GE(near_movers, 5u);  // measured 5 (ids 39, 40, 42, 43, 44)
+}
+
+// What a user gets: the default configuration (telemetry poses: GNSS -> UTM -> NED with the
+// position filter fusing the fix velocities and the complementary attitude filter). Seed 1
+// meets every floor; seeds 2 and 3 are in docs/benchmarks.md (bench/harbour_fusion.sh).
+TEST(SimHarbour, TelemetryPosesMeetTheHarbourFloorsOnSeed1) {
+  const SimDataset& data = harbour_seed1();
+  const FusionRunConfig cfg = FusionRunConfig::harbour();
+  ASSERT_EQ(cfg.poses, PoseSource::Telemetry);
+  const EvaluatedFusion run = track_and_evaluate(data, cfg, harbour_evaluation());
+  EXPECT_EQ(run.result.skipped_frames, 0u);
+  const ObstacleEvaluation& e = run.evaluation;
+  EXPECT_GE(e.all.matched, 600u);                                       // measured 697 of 1044
+  EXPECT_LE(e.all.centre_median, 0.5);                                  // measured 0.345 m (0.819 before)
+  EXPECT_LE(e.moving.centre_median, 0.5);                               // measured 0.315 m
+  EXPECT_LE(e.all.heading_median * 180.0 / std::numbers::pi, 10.0);     // measured 0.33 deg
+  EXPECT_EQ(e.moving.id_switches, 0u);                                  // measured 0 (3 before)
+  EXPECT_EQ(e.false_moving_reports, 0u);                                // measured 0
+  for (const LabelledObjectSummary& o : e.objects) {
+    if (o.moving && o.matched > 0) {
+      EXPECT_EQ(o.obstacle_ids.size(), 1u) << "boat " << o.id;
+    }
+  }
 }
 
 }  // namespace

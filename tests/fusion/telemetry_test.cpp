@@ -283,6 +283,7 @@ TEST(Telemetry, PositionFilterReducesWhiteFixNoiseWithoutLag) {
   raw_cfg.origin_from_first_fix = false;
   raw_cfg.origin_latitude = lat0;
   raw_cfg.origin_longitude = lon0;
+  raw_cfg.position_sigma_acc = 0.0;  // raw fixes (the filter is on by default)
   TelemetryConfig kf_cfg = raw_cfg;
   kf_cfg.position_sigma_acc = 0.5;
   kf_cfg.position_sigma = 0.5;

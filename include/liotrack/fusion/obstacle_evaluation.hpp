@@ -18,7 +18,11 @@
 //     with no moving label (speed >= moving_speed) within match_distance: static structure, a
 //     moored boat or a ghost reported as moving (a second track on a moving boat is not
 //     counted). Coasting ones are counted apart: a prediction, e.g. of a track whose label
-//     vanished (the simulator removes boats that would collide once they are > 40 m away).
+//     vanished (the simulator removes boats that would collide once they are > 40 m away). So
+//     are measured ones whose box carries the ground-truth id (Detection2D::track_id) of a label
+//     that is moving in this frame, or in the previous one when it vanished in this one: a
+//     moving boat's track farther than match_distance from its label (misplaced_moving_reports,
+//     a position error, not static structure).
 // A frame without a platform pose (ObstacleFrame::has_pose false) scores its labels as misses.
 
 #include <span>
@@ -112,6 +116,7 @@ struct ObstacleEvaluation {
   std::size_t false_moving_reports = 0;    ///< measured Moving samples without a moving label near
   std::vector<int> false_moving_ids;       ///< their distinct obstacle ids, increasing
   std::size_t false_moving_coasting = 0;   ///< coasting Moving samples without a moving label near
+  std::size_t misplaced_moving_reports = 0;  ///< measured Moving samples off their box's moving label
 };
 
 /// `labels[k]` are the labelled objects of `frames[k]` in its LiDAR frame (Frame::objects_gt,

@@ -9,7 +9,10 @@
 //   2. cost(i, j) = d^T S^-1 d with d the residual of the measurement's centre completed
 //      along track i's axes (complete_rect with its heading) and S = (C P C^T + R)_xy
 //      + completion_sigma^2 I; forbidden when > gate_chi2, farther than max_distance, or the
-//      classes differ (class_gate);
+//      classes differ (class_gate); with partial_view_gate, for a confirmed track the part of
+//      d along an object axis within half the extent the view leaves unexplained (track size -
+//      visible extent, for a face seen squarely; the guessed part of a cut box) is dropped:
+//      the visible part of a hull may be any part of it;
 //   3. matched: the refiner (if any) gives the final rectangle from the measurement and the
 //      track; its heading is taken modulo pi nearest the track's; Kalman update with
 //      y = [completed centre, visible width, visible length, heading] (w and l filter the
@@ -67,6 +70,7 @@ struct ObstacleTrackManagerConfig {
   double reorient_margin = 0.3;       ///< m
   bool report_tentative = false;      ///< also report tentative tracks
   bool birth_from_truncated = false;  ///< start tracks from boxes cut by the image border
+  bool partial_view_gate = true;      ///< a partial view of a confirmed track may lie anywhere on it
 
   template <class V>
   void fields(V& v) {
@@ -92,6 +96,7 @@ struct ObstacleTrackManagerConfig {
     v("reorient_margin", reorient_margin, "m, margin of the re-orientation test");
     v("report_tentative", report_tentative, "report tentative tracks too");
     v("birth_from_truncated", birth_from_truncated, "start tracks from boxes cut by the image border");
+    v("partial_view_gate", partial_view_gate, "gate: a partial view of a confirmed track may lie anywhere along it");
   }
   void validate() const;
 };

@@ -22,6 +22,7 @@
 #include "liotrack/core/config.hpp"
 #include "liotrack/core/warnings.hpp"
 #include "liotrack/fusion/attitude_filter.hpp"
+#include "liotrack/fusion/position_filter.hpp"
 #include "liotrack/geometry/trajectory.hpp"
 #include "liotrack/io/sensor_data.hpp"
 
@@ -39,10 +40,14 @@ struct TelemetryConfig {
   double max_gap = 0.5;                ///< s, longest interval between fixes to interpolate over
   double max_extrapolation = 0.15;     ///< s, hold the first/last fix this long beyond it
   AttitudeFilterConfig attitude;       ///< optional filtering of roll, pitch, yaw
-  /// Optional constant-velocity Kalman filter of the fix positions (per NED axis, causal):
-  /// white acceleration of this density, 0 = off (raw fixes). Reset after a gap > max_gap.
-  double position_sigma_acc = 0.0;     ///< m/s^2/sqrt(Hz)
+  /// Constant-velocity Kalman filter of the fix positions (position_filter.hpp; per NED axis,
+  /// causal, fusing the fix velocity when given): white acceleration of this density, 0 = off
+  /// (raw fixes). Restarted after a gap > max_gap.
+  double position_sigma_acc = 1.0;     ///< m/s^2/sqrt(Hz)
   double position_sigma = 0.0;         ///< m, 1-sigma fix noise for it (0: each fix's position_std)
+  double velocity_sigma = 0.1;         ///< m/s, 1-sigma of the fix velocity (0: velocity not used)
+  double position_gate_chi2 = 16.27;   ///< fix rejected above this innovation chi2 (3 dof); 0 = off
+  int position_max_rejections = 10;    ///< rejected fixes in a row before the filter restarts
 
   template <class V>
   void fields(V& v) {
@@ -59,6 +64,9 @@ struct TelemetryConfig {
     v("attitude", attitude, "attitude filtering");
     v("position_sigma_acc", position_sigma_acc, "m/s^2/sqrt(Hz), constant-velocity filter of the fix positions, 0 = off");
     v("position_sigma", position_sigma, "m, fix position noise for that filter (0: the fixes' own std)");
+    v("velocity_sigma", velocity_sigma, "m/s, fix velocity noise for that filter (0: velocities not used)");
+    v("position_gate_chi2", position_gate_chi2, "chi2 (3 dof) above which a fix position is rejected, 0 = no gate");
+    v("position_max_rejections", position_max_rejections, "rejected fixes in a row before the filter restarts");
   }
   void validate() const;
 };
@@ -96,8 +104,10 @@ class TelemetryProjector {
   /// latitude/longitude/altitude, or without (or with non-finite) attitude.
   std::optional<SE3> T_ned_vessel(const GnssFix& fix, const WarningSink& warn_sink = {});
 
-  /// Adds a fix to the trajectory (attitude filtered). Skips with a warning: invalid fixes (as
-  /// above) and fixes not after the previous one. Returns whether it was added.
+  /// Adds a fix to the trajectory (attitude and position filtered). Skips with a warning:
+  /// invalid fixes (as above) and fixes not after the previous one; warns when the position
+  /// filter rejects a fix's position (the fix is still added, at the predicted position).
+  /// Returns whether it was added. The fix velocity (true ENU) is turned to grid NED.
   bool add(const GnssFix& fix, const WarningSink& warn_sink = {});
   /// A gyro rate (rad/s, vessel frame) for the complementary attitude filter.
   void add_gyro(double t, const Vec3& omega_vessel) { filter_.add_gyro(t, omega_vessel); }
@@ -108,6 +118,10 @@ class TelemetryProjector {
   std::optional<SE3> T_ned_vessel_at(double t, const WarningSink& warn_sink = {}) const;
   std::optional<SE3> T_ned_lidar_at(double t, const WarningSink& warn_sink = {}) const;
 
+  /// Fix positions rejected by the position filter's gate.
+  [[nodiscard]] std::size_t rejected_positions() const {
+    return position_filter_ ? position_filter_->rejected() : 0;
+  }
   /// The stored (filtered) fixes as T_ned_vessel.
   [[nodiscard]] const Trajectory& trajectory() const { return trajectory_; }
   [[nodiscard]] const std::optional<UtmPoint>& origin() const { return origin_; }
@@ -120,13 +134,13 @@ class TelemetryProjector {
   double origin_altitude_ = 0.0;
   AttitudeFilter filter_;
   Trajectory trajectory_;
-  // Constant-velocity filter of the positions: per NED axis k the state (p, v) and its
-  // covariance [P00 P01 P11]; t_ of the last fix (nullopt: not started).
-  std::optional<double> position_t_;
-  Vec3 position_ = Vec3::Zero();
-  Vec3 velocity_ = Vec3::Zero();
-  Eigen::Matrix<double, 3, 3> position_P_ = Eigen::Matrix<double, 3, 3>::Zero();  // rows: axes
-  Vec3 filter_position(double t, const Vec3& p_ned, const Vec3& sigma);
+  std::optional<PositionFilter> position_filter_;  // when position_sigma_acc > 0
+  // The NED pose of a fix and the meridian convergence there (rad), or nullopt (warned).
+  struct Projected {
+    SE3 T_ned_vessel;
+    double convergence = 0.0;
+  };
+  std::optional<Projected> project(const GnssFix& fix, const WarningSink& warn_sink);
 };
 
 }  // namespace liotrack
