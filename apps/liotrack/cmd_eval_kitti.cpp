@@ -225,6 +225,8 @@ void register_eval_kitti(CLI::App& parent) {
       OdometryConfig c = cfg.odometry;
       c.mode = mode;
       c.use_gnss = gnss;
+      // The modes without GNSS use none of it, not even the OXTS velocity for the start.
+      c.gnss_initial_velocity = c.gnss_initial_velocity && gnss;
       c.num_threads = 1;
       return c;
     };

@@ -37,7 +37,12 @@ void PositionFilter::restart(double t, const Vec3& position, const Vec3& sigma, 
 
 PositionFixUse PositionFilter::update(double t, const Vec3& position, const Vec3& sigma,
                                       const std::optional<Vec3>& velocity) {
-  if (!t_ || !(t > *t_) || t - *t_ > config_.max_gap || !usable_sigma(sigma) || !position.allFinite()) {
+  if (!position.allFinite() || !std::isfinite(t)) {
+    // Nothing to restart from: the state (if any) stays as it was.
+    ++rejected_total_;
+    return PositionFixUse::Rejected;
+  }
+  if (!t_ || !(t > *t_) || t - *t_ > config_.max_gap || !usable_sigma(sigma)) {
     restart(t, position, sigma, velocity);
     return PositionFixUse::Restart;
   }
@@ -59,13 +64,13 @@ PositionFixUse PositionFilter::update(double t, const Vec3& position, const Vec3
     const double r = position(k) - p_pred(k);
     d2 += r * r / (M[i](0, 0) + sigma(k) * sigma(k));
   }
-  const bool rejected = config_.gate_chi2 > 0.0 && d2 > config_.gate_chi2;
+  const bool rejected = config_.gate_chi2 > 0.0 && !(d2 <= config_.gate_chi2);  // NaN d2 is rejected
+  if (rejected) ++rejected_total_;
   if (rejected && ++rejections_in_row_ >= config_.max_rejections) {
     restart(t, position, sigma, velocity);
     return PositionFixUse::Restart;
   }
-  if (rejected) ++rejected_total_;
-  else rejections_in_row_ = 0;
+  if (!rejected) rejections_in_row_ = 0;
   const bool use_v = velocity && velocity->allFinite() && config_.sigma_velocity > 0.0;
   const double rv = config_.sigma_velocity * config_.sigma_velocity;
   for (int k = 0; k < 3; ++k) {

@@ -80,6 +80,7 @@ struct LioOdometry::Impl {
   double last_init_warning = -1e300;
   bool warned_no_time = false;
   bool warned_gnss_attitude = false;
+  bool warned_dense_fallback = false;
   bool imu_seen = false;
   std::optional<double> first_lidar_stamp;
   GnssReference gnss;
@@ -577,6 +578,10 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
   if (hook) hook(smoother, k);
   const SolveSummary summary = smoother.solve();
   if (!summary.usable) warn("sweep " + std::to_string(k) + ": the window solve failed; estimate kept");
+  if (summary.dense_fallback && !warned_dense_fallback) {
+    warn("the sparse linear solver was asked for, but this Ceres has no sparse library: solving dense");
+    warned_dense_fallback = true;
+  }
   align_gnss(k, fixes);
 
   // 8. Read the estimate; sanity checks; keyframe decision; bias re-integration.

@@ -271,11 +271,25 @@ struct LioTrack::Impl {
     // of slack for the points' capture times within a sweep).
     const double t_lo = pending.front().stamp - cfg.corridor.max_extrapolation - 1.0;
     const double t_hi = (now ? *now - cfg.corridor.map_latency : pending.back().stamp) + cfg.corridor.max_extrapolation + 1.0;
+    // Only the stretch of each corridor in [t_lo, t_hi] (plus one point on either side, so
+    // that the segments across the edges stay as they are): the copy, and filter_map's work,
+    // do not grow with the age of a long track. The stretch's ends are at least
+    // max_extrapolation + 1 s from the points tested, so its extrapolated ends do not reach them.
     std::vector<ObjectCorridor> dynamic;
     for (const auto& [id, c] : corridors) {
       if (!corridor.dynamic(c.moving_updates) || c.points.empty()) continue;
       if (c.points.back().t < t_lo || c.points.front().t > t_hi) continue;
-      dynamic.push_back(c);
+      const auto by_t = [](const CorridorPoint& p, double t) { return p.t < t; };
+      auto lo = std::lower_bound(c.points.begin(), c.points.end(), t_lo, by_t);
+      auto hi = std::lower_bound(lo, c.points.end(), t_hi, by_t);
+      if (lo != c.points.begin()) --lo;
+      if (hi != c.points.end()) ++hi;
+      ObjectCorridor part;
+      part.id = c.id;
+      part.cls = c.cls;
+      part.moving_updates = c.moving_updates;
+      part.points.assign(lo, hi);
+      dynamic.push_back(std::move(part));
     }
     while (due()) {
       const MapRange r = pending.front();

@@ -1,5 +1,6 @@
 #include "liotrack/tracking/tracker_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -187,6 +188,9 @@ TrackerConfig TrackerConfig::harbour(TrackerMethod method) {
   // with the changing view, and a partial view completed moves the box centre 1-3 m at once,
   // but none of them keeps moving. Five tests in a row outlast such a jump inside the
   // three-update window.
+  // Boat tracks start from every detection; the global threshold is the floor of every
+  // class (max(global, class)), so the other classes keep the old global as their own.
+  for (ClassTrackingConfig* k : {&c.car, &c.pedestrian, &c.cyclist}) k->high_score = std::max(k->high_score, c.high_score);
   c.high_score = 0.0;
   c.other.motion_updates = 5;
   c.other.motion_displacement = 1.0;

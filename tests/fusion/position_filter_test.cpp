@@ -135,6 +135,17 @@ TEST(PositionFilter, GateRejectsAJumpAndRestartsAfterRepeatedOnesOrAGap) {
   ++k;
   EXPECT_EQ(f.update(0.1 * k, v * 0.1 * k + Vec3(0, 20, 0), sigma, v), PositionFixUse::Restart);
   EXPECT_LT((f.position() - (v * 0.1 * k + Vec3(0, 20, 0))).norm(), 1e-12);
+  EXPECT_EQ(f.rejected(), 4u);  // the one above and the three in a row (the third restarted)
+  // A non-finite position: rejected, the state kept (no restart from NaN), the next fix fused.
+  const Vec3 p_before = f.position();
+  ++k;
+  EXPECT_EQ(f.update(0.1 * k, Vec3(std::nan(""), 0.0, 0.0), sigma, v), PositionFixUse::Rejected);
+  EXPECT_LT((f.position() - p_before).norm(), 1e-12);
+  EXPECT_TRUE(f.position().allFinite());
+  EXPECT_EQ(f.rejected(), 5u);
+  ++k;
+  EXPECT_EQ(f.update(0.1 * k, p_before + 0.2 * v, sigma, v), PositionFixUse::Fused);
+  EXPECT_TRUE(f.position().allFinite());
   // A gap longer than max_gap, time going back, a non-finite sigma: restarts.
   EXPECT_EQ(f.update(0.1 * k + 1.0, Vec3::Zero(), sigma, v), PositionFixUse::Restart);
   EXPECT_EQ(f.update(0.1 * k, Vec3::Zero(), sigma, v), PositionFixUse::Restart);

@@ -2,6 +2,7 @@
 // reported only once it has been seen moving, then until it dies; static objects never are.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -140,6 +141,15 @@ TEST(MotionConfirmation, DefaultConfigReportsAsBeforeAndOtherClassesAreUntouched
     const TrackerStep s = harbour.update(0.1 * k, {noisy_static(0.1, ObjectClass::Car)}, SE3::identity());
     EXPECT_EQ(s.objects.size(), k >= 2 ? 1u : 0u) << "frame " << k;
   }
+  // Start thresholds: a Boat starts tracks from every detection, the other classes keep the
+  // preset's (the global 1.0 of preset(lio_track)).
+  const TrackerConfig h = TrackerConfig::harbour(TrackerMethod::LioTrack);
+  const TrackerConfig base = TrackerConfig::preset(TrackerMethod::LioTrack);
+  EXPECT_DOUBLE_EQ(std::max(h.high_score, h.other.high_score), 0.0);
+  EXPECT_DOUBLE_EQ(std::max(h.high_score, h.car.high_score), std::max(base.high_score, base.car.high_score));
+  EXPECT_DOUBLE_EQ(std::max(h.high_score, h.pedestrian.high_score),
+                   std::max(base.high_score, base.pedestrian.high_score));
+  EXPECT_DOUBLE_EQ(std::max(h.high_score, h.cyclist.high_score), std::max(base.high_score, base.cyclist.high_score));
 }
 
 TEST(MotionConfirmation, ConfigErrorsNameTheField) {

@@ -43,7 +43,8 @@ class PositionFilter {
 
   /// Fuses a fix at time t (s): position (m), its 1-sigma per axis (m, > 0) and optionally the
   /// velocity (m/s, same axes). Times must increase; a fix not after the last one, or with a
-  /// non-finite or non-positive sigma, restarts the filter from it.
+  /// non-finite or non-positive sigma, restarts the filter from it. A non-finite position or
+  /// time is rejected and leaves the state as it was.
   PositionFixUse update(double t, const Vec3& position, const Vec3& sigma,
                         const std::optional<Vec3>& velocity = std::nullopt);
   void reset() { t_.reset(); }
@@ -53,7 +54,8 @@ class PositionFilter {
   [[nodiscard]] const Vec3& velocity() const { return v_; }
   /// Covariance of (p, v) of one axis (0, 1, 2) after the last update.
   [[nodiscard]] Eigen::Matrix2d covariance(int axis) const { return P_[static_cast<std::size_t>(axis)]; }
-  /// Fixes rejected by the gate since the start.
+  /// Fixes rejected since the start (by the gate, including those that restarted the filter
+  /// after max_rejections in a row, and non-finite ones).
   [[nodiscard]] std::size_t rejected() const { return rejected_total_; }
 
  private:
