@@ -8,7 +8,7 @@ fusion:
   telemetry:
     attitude:
       mode: complementary       # gyro between attitude fixes
-      tau: 0.5                  # s
+      tau: 2.0                  # s: gyro bias x tau against the filtered telemetry noise (docs/fusion.md)
   tracker:
     ground:
       sensor_height: 2.0        # m, LiDAR above the water at rest

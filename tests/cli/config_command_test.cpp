@@ -50,6 +50,7 @@ TEST(ConfigCommand, SensorPresetFilesLoadIntoTheirCommands) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("      sensor_height: 2  #"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("      vertical_resolution: 2  #"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("      tau: 2  #"), std::string::npos) << r.out;  // FusionRunConfig::harbour()'s
 }
 
 TEST(ConfigCommand, UnknownCommandListsTheKnownOnes) {
