@@ -63,7 +63,7 @@ void register_run(CLI::App& app) {
     const bool harbour = o->input.sim_scene == "harbour";
     if (harbour) cfg.detector = classical_detector_preset("harbour");
     const auto classical_tracking = [harbour] {
-      return harbour ? TrackerConfig::harbour(TrackerMethod::LioTrack) : classical_tracker_config();
+      return harbour ? TrackerConfig::with_harbour_boats(classical_tracker_config()) : classical_tracker_config();
     };
     if (o->detections == "dataset" || o->detections == "auto") {
       cfg.input.kitti.detections = KittiDetectionSource::PointRcnn;

@@ -181,8 +181,11 @@ TrackerConfig TrackerConfig::kitti_pointrcnn(TrackerMethod method) {
 }
 
 TrackerConfig TrackerConfig::harbour(TrackerMethod method) {
-  TrackerConfig c = preset(method);
-  if (method == TrackerMethod::Ab3dmot) return c;
+  if (method == TrackerMethod::Ab3dmot) return preset(method);
+  return with_harbour_boats(preset(method));
+}
+
+TrackerConfig TrackerConfig::with_harbour_boats(TrackerConfig c) {
   // Chosen on the simulated harbour, seeds 1-3, 60 s (docs/detection.md, "Tracks in the
   // harbour"): boats travel at 2-6 m/s; pier sides, quay-wall pieces and moored boats jitter
   // with the changing view, and a partial view completed moves the box centre 1-3 m at once,

@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "liotrack/core/errors.hpp"
+
 namespace liotrack::testing {
 
 /// The shared KITTI tracking folder (env LIOTRACK_KITTI_DIR, set by ctest; else
@@ -34,6 +36,17 @@ Eigen::Matrix<double, Out, In> numeric_jacobian(
     J.col(i) = (f(d) - f(-d)) / (2.0 * h);
   }
   return J;
+}
+
+/// The field named by the ConfigError that config.validate() throws; "" when it does not throw.
+template <class Config>
+std::string config_error_field(const Config& config) {
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    return e.field();
+  }
+  return "";
 }
 
 /// A deterministic generator, reseeded from the test's name at the start of each test.

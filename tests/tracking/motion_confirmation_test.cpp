@@ -150,17 +150,18 @@ TEST(MotionConfirmation, DefaultConfigReportsAsBeforeAndOtherClassesAreUntouched
   EXPECT_DOUBLE_EQ(std::max(h.high_score, h.pedestrian.high_score),
                    std::max(base.high_score, base.pedestrian.high_score));
   EXPECT_DOUBLE_EQ(std::max(h.high_score, h.cyclist.high_score), std::max(base.high_score, base.cyclist.high_score));
+  // On another base (the CLI's classical-detector tracker starts tracks from 0.3) the other
+  // classes keep that base's threshold.
+  TrackerConfig low = base;
+  low.high_score = 0.3;
+  const TrackerConfig hl = TrackerConfig::with_harbour_boats(low);
+  EXPECT_DOUBLE_EQ(std::max(hl.high_score, hl.car.high_score), 0.3);
+  EXPECT_DOUBLE_EQ(std::max(hl.high_score, hl.other.high_score), 0.0);
+  EXPECT_EQ(hl.other.motion_updates, h.other.motion_updates);
 }
 
 TEST(MotionConfirmation, ConfigErrorsNameTheField) {
-  const auto field_of = [](const TrackerConfig& c) -> std::string {
-    try {
-      c.validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return "";
-  };
+  const auto field_of = [](const TrackerConfig& c) { return testing::config_error_field(c); };
   TrackerConfig c = TrackerConfig::harbour(TrackerMethod::LioTrack);
   EXPECT_EQ(field_of(c), "");
   c.other.motion_updates = -1;

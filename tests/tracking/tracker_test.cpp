@@ -301,14 +301,7 @@ struct FieldCounter {
 };
 
 TEST(Tracker, ConfigErrorsNameTheField) {
-  const auto field_of = [](const TrackerConfig& c) -> std::string {
-    try {
-      c.validate();
-    } catch (const ConfigError& e) {
-      return e.field();
-    }
-    return "";
-  };
+  const auto field_of = [](const TrackerConfig& c) { return testing::config_error_field(c); };
   TrackerConfig c;
   EXPECT_EQ(field_of(c), "");
   c.car.max_age = 0;

@@ -170,8 +170,12 @@ struct TrackerConfig {
   /// only once they have been seen moving (motion_updates 5, motion_displacement 1 m,
   /// motion_speed 1 m/s, motion_window 3, motion_consistency 0.5): pier edges, quay walls and
   /// moored boats do not become tracks. The other classes are preset(method)'s. ab3dmot is
-  /// returned as preset(ab3dmot). The tracker of `liotrack run --sim-scene harbour`.
+  /// returned as preset(ab3dmot). = with_harbour_boats(preset(method)).
   [[nodiscard]] static TrackerConfig harbour(TrackerMethod method);
+  /// `base` with the harbour's Boat rules above; the other classes keep base's start
+  /// thresholds (the global one becomes their own). The tracker of `liotrack run --sim-scene
+  /// harbour` is with_harbour_boats of the CLI's classical-detector tracker.
+  [[nodiscard]] static TrackerConfig with_harbour_boats(TrackerConfig base);
 };
 
 }  // namespace liotrack
