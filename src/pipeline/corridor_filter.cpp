@@ -11,6 +11,8 @@ void CorridorConfig::validate() const {
   require(k_steps >= 0, "k_steps", "must be >= 0");
   require(std::isfinite(map_latency) && map_latency >= 0.0, "map_latency", "must be finite and >= 0");
   require(std::isfinite(margin) && margin >= 0.0 && margin < 5.0, "margin", "must be in [0, 5) m");
+  require(std::isfinite(ground_clearance) && ground_clearance >= 0.0 && ground_clearance <= margin + 1.0,
+          "ground_clearance", "must be in [0, margin + 1] m");
   require(std::isfinite(max_coast) && max_coast >= 0.0, "max_coast", "must be >= 0 s");
   require(std::isfinite(max_extrapolation) && max_extrapolation >= 0.0, "max_extrapolation", "must be >= 0 s");
   require(std::isfinite(max_gap) && max_gap > 0.0, "max_gap", "must be > 0 s");
@@ -44,10 +46,13 @@ void add_box(Aabb3& a, const SE3& T_frame_world, const SE3& T_world_obj, const V
   }
 }
 
-// Eq. 14's membership test: p inside the box at T_world_obj grown by the margin.
-bool inside(const SE3& T_world_obj, const Vec3& half_grown, const Vec3& p_world) {
+// Eq. 14's membership test: p inside the box (half extents `half`) at T_world_obj grown to
+// `half_grown`; in the ring outside the box's footprint only from `clearance` above its bottom.
+bool inside(const SE3& T_world_obj, const Vec3& half, const Vec3& half_grown, double clearance, const Vec3& p_world) {
   const Vec3 q = T_world_obj.so3().inverse() * (p_world - T_world_obj.translation());
-  return (q.cwiseAbs().array() <= half_grown.array()).all();
+  if (!(q.cwiseAbs().array() <= half_grown.array()).all()) return false;
+  if (q.z() >= clearance - half.z()) return true;
+  return std::abs(q.x()) <= half.x() && std::abs(q.y()) <= half.y();
 }
 
 }  // namespace
@@ -85,7 +90,7 @@ std::vector<std::uint8_t> CorridorFilter::filter_sweep(const PointCloud& sweep, 
       if (!keep[i] || !box_lidar.contains(sweep.points[i])) continue;
       const double t = stamp + (sweep.has_time() ? static_cast<double>(sweep.time[i]) : 0.0);
       const SE3 T_world_obj = o.T_world_obj * SE3::exp(o.xi * (t - o.t));
-      if (inside(T_world_obj, half, T_world_lidar * sweep.points[i])) keep[i] = 0;
+      if (inside(T_world_obj, 0.5 * o.size, half, config_.ground_clearance, T_world_lidar * sweep.points[i])) keep[i] = 0;
     }
   }
   return keep;
@@ -131,8 +136,8 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
       if (removed[i] || !bounds.contains(points_world[i])) continue;
       const double s = b.t > a.t ? std::clamp((times[i] - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
       const SE3 T = a.T_world_obj.interpolate_decoupled(b.T_world_obj, s);
-      const Vec3 half = 0.5 * ((1.0 - s) * a.box.size + s * b.box.size) + mm;
-      if (inside(T, half, points_world[i])) removed[i] = 1;
+      const Vec3 box = 0.5 * ((1.0 - s) * a.box.size + s * b.box.size);
+      if (inside(T, box, box + mm, config_.ground_clearance, points_world[i])) removed[i] = 1;
     }
   };
   // Beyond an end of the corridor (before its first or after its last point): the end box moved
@@ -144,7 +149,10 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
     for (auto it = first_at(t0); it != order.end() && times[*it] <= t1; ++it) {
       const std::size_t i = *it;
       if (removed[i] || !bounds.contains(points_world[i])) continue;
-      if (inside(end.T_world_obj * SE3::exp(xi * (times[i] - end.t)), half, points_world[i])) removed[i] = 1;
+      if (inside(end.T_world_obj * SE3::exp(xi * (times[i] - end.t)), 0.5 * end.box.size, half, config_.ground_clearance,
+                 points_world[i])) {
+        removed[i] = 1;
+      }
     }
   };
   const double ext = config_.max_extrapolation;

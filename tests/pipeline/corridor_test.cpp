@@ -86,6 +86,48 @@ TEST(CorridorFilter, OnlineRemovesPointsInsideTheBoxAtTheirCaptureTime) {
   EXPECT_EQ(timed.filter_sweep(front, 0.0, T_world_lidar, objects), (std::vector<std::uint8_t>{0, 1, 1}));
 }
 
+// The ground around a vehicle: in the margin ring outside the box's footprint a point is
+// removed only from ground_clearance above the box's bottom; under the footprint the box
+// reaches down by the full margin. Box at t = 0: x in [-2, 2], y in [-1, 1], z in [0, 1.5];
+// margin 0.3, clearance 0.2. Online and offline (a corridor standing still) alike.
+TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
+  CorridorConfig cfg;
+  cfg.margin = 0.3;
+  cfg.time_margin = 0.0;
+  cfg.ground_clearance = 0.2;
+  cfg.k_steps = 2;
+  const std::vector<Vec3> pts = {
+      {2.25, 0.0, 0.0},    // ring in front, at the bottom: kept
+      {2.25, 0.0, 0.19},   // ring, 0.19 m up: kept
+      {2.25, 0.0, 0.21},   // ring, 0.21 m up: removed
+      {0.0, 1.2, -0.1},    // side ring below the bottom: kept
+      {1.0, 0.5, -0.25},   // under the footprint, 0.25 m below the bottom (margin 0.3): removed
+      {1.0, 0.5, -0.35},   // 0.35 m below: kept
+      {1.0, 0.5, 0.05},    // under the footprint near the bottom (a wheel): removed
+  };
+  const std::vector<std::uint8_t> keep_expected = {1, 1, 0, 1, 0, 1, 0};
+  MovingObject still = moving_object();
+  still.xi.setZero();
+  PointCloud sweep;
+  sweep.points = pts;
+  EXPECT_EQ(CorridorFilter(cfg).filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}), keep_expected);
+
+  ObjectCorridor c;
+  c.id = 4;
+  c.moving_updates = 3;
+  for (const double t : {0.0, 0.1}) c.points.push_back({still.T_world_obj, Box3::from_pose(still.T_world_obj, kSize), t, false});
+  const std::vector<double> times(pts.size(), 0.05);
+  std::vector<std::uint8_t> removed_expected;
+  for (const std::uint8_t k : keep_expected) removed_expected.push_back(k ? 0 : 1);
+  EXPECT_EQ(CorridorFilter(cfg).filter_map(pts, times, std::vector<ObjectCorridor>{c}), removed_expected);
+
+  // Clearance 0: the ring from the box's bottom up (the points at z = 0 go, the side point
+  // 0.1 m below the bottom stays).
+  cfg.ground_clearance = 0.0;
+  EXPECT_EQ(CorridorFilter(cfg).filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}),
+            (std::vector<std::uint8_t>{0, 0, 0, 1, 0, 1, 0}));
+}
+
 TEST(CorridorFilter, OfflineInterpolatesAlongTheCorridor) {
   CorridorConfig cfg;
   cfg.margin = 0.2;
@@ -196,6 +238,13 @@ TEST(CorridorFilter, StopAndGoOfflineRemovesTheStoppedPhaseOnlineDoesNot) {
 }
 
 TEST(CorridorConfig, RejectsBadValues) {
+  {
+    CorridorConfig c;
+    c.ground_clearance = -0.1;
+    EXPECT_THROW(c.validate(), ConfigError);
+    c.ground_clearance = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(c.validate(), ConfigError);
+  }
   CorridorConfig c;
   c.margin = -0.1;
   EXPECT_THROW(c.validate(), ConfigError);
