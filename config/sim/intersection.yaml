@@ -1,5 +1,9 @@
 # liotrack simulator preset: intersection (docs/simulator.md)
-# Intersection: the ego waits at a stop line while dense traffic crosses, then drives on.
+# Intersection: the ego waits in a queue on a four-lane approach (16 m, no parking), boxed in by
+# a truck ahead, a bus at its stop on the right, a truck and a van in the left-turn lane and a
+# bus behind, which all start slowly (0.8-1.4 m/s^2) around it; cross traffic (many trucks and
+# buses, 5-9 m/s) and pedestrians first, then a protected left turn, then the ego's lanes. Moving
+# objects fill most of the sweep while it waits: LiDAR-only odometry drifts here, LIO does not.
 # Keys are the fields() names of ScenarioConfig; `--set key=value` overrides any of them.
 scene: intersection                         # urban|highway|intersection|harbour
 duration: 60.0                              # s, length of the sequence

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 
 #include "builder.hpp"
@@ -16,6 +17,13 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kLane = 1.6;        // m, lane centre from the road centre line (right-hand traffic)
 constexpr double kTurnRadius = 10.0; // m, centre-line radius at corners
 constexpr double kCycle = 3.1;       // m, cyclists from the centre line
+// Intersection: the ego's approach is a 16 m arterial without parking: a right lane (-3 kLane),
+// the ego's lane (-kLane), a left-turn lane (+kLane) and the oncoming lane (+3 kLane).
+constexpr double kArterialWidth = 16.0;  // m
+constexpr double kStopLine = 3.5;        // m, left-turn lane's stop line before the cross street's edge
+constexpr double kStagger = 3.5;         // m, the other lanes' stop line is further back (room for turning trucks)
+constexpr double kQueueSlot = 14.0;      // m, stop line to the ego's front: room for a truck ahead
+constexpr double kEgoHalfLength = 2.3;   // m, as the Builder's ego footprint
 
 struct Grid {
   std::vector<double> xs;  ///< x of the streets running along y
@@ -55,7 +63,7 @@ Grid make_grid(Builder& b, int n) {
 }
 
 void furnish_segment(Builder& b, const Vec2& a, const Vec2& e, double width, double wa, double wb,
-                     bool near_route) {
+                     bool near_route, bool parking = true) {
   Rng& r = b.scene_rng;
   const auto& cfg = b.cfg;
   const double L = (e - a).norm();
@@ -114,7 +122,7 @@ void furnish_segment(Builder& b, const Vec2& a, const Vec2& e, double width, dou
     if (r.chance(0.6)) b.sign(a + (s_begin + 1.0) * u + side * (edge + 0.6) * n, yaw);
     if (r.chance(0.6)) b.sign(a + (s_end - 1.0) * u + side * (edge + 0.6) * n, yaw + kPi);
     // Parked cars along the kerb of wide streets.
-    if (width >= 10.5 && r.chance(0.85)) {
+    if (parking && width >= 10.5 && r.chance(0.85)) {
       for (double s = s_begin + 8.0; s < s_end - 8.0;) {
         if (!r.chance(0.7)) {
           s += r.uniform(5.0, 7.0);  // an empty slot
@@ -136,7 +144,12 @@ std::vector<Vec2> route_corners(Builder& b, const Grid& g, int n, double length,
                                 std::vector<std::pair<int, int>>& nodes, double& start_x) {
   Rng& r = b.scene_rng;
   const int mid = n / 2;
-  const double start_gap = intersection ? 0.5 * g.wx[static_cast<std::size_t>(mid)] + 2.5 + 4.5 : r.uniform(30.0, 50.0);
+  // Intersection: the ego waits second in its lane's queue, kQueueSlot behind the stop line
+  // (the ego footprint's centre is the LiDAR's x in the body frame).
+  const double ego_centre = b.cfg.T_lidar_imu().inverse().translation().x();
+  const double start_gap = intersection ? 0.5 * g.wx[static_cast<std::size_t>(mid)] + kStopLine + kStagger + kQueueSlot +
+                                              kEgoHalfLength + ego_centre
+                                        : r.uniform(30.0, 50.0);
   start_x = g.xs[static_cast<std::size_t>(mid)] - start_gap;
   std::vector<Vec2> corners{Vec2(start_x, g.ys[static_cast<std::size_t>(mid)])};
   int i = mid;
@@ -191,14 +204,23 @@ void build_urban(Builder& b, bool intersection) {
   w.scene.ground = ground;
 
   const int n = 13;
-  const Grid g = make_grid(b, n);
+  Grid g = make_grid(b, n);
+  if (intersection) g.wy[static_cast<std::size_t>(n / 2)] = kArterialWidth;  // the ego's approach
   std::vector<std::pair<int, int>> nodes;
   double start_x = 0.0;
   const double length = cfg.ego_speed * cfg.duration * 1.1 + 200.0;
   const std::vector<Vec2> corners = route_corners(b, g, n, length, intersection, nodes, start_x);
   const Path2D center = rounded_path(corners, kTurnRadius);
   const Path2D ego_path = center.offset([](double) { return -kLane; });
-  const Path2D oncoming_path = center.offset([](double) { return kLane; }).reversed();
+  // Intersection: the oncoming lane moves out to +3 kLane on the ego's approach (beside the
+  // left-turn lane); elsewhere it is at +kLane.
+  const double s_node0 = g.xs[static_cast<std::size_t>(n / 2)] - start_x;
+  const Path2D oncoming_path =
+      center
+          .offset([&](double s) {
+            return intersection ? kLane + 2.0 * kLane * (1.0 - smoothstep((s - s_node0 + 5.0) / 20.0)) : kLane;
+          })
+          .reversed();
 
   // Route nodes with the widths of their streets.
   std::vector<RouteNode> route;
@@ -240,8 +262,10 @@ void build_urban(Builder& b, bool intersection) {
         const Vec2 a = g.node(i, j);
         const Vec2 e = g.node(i + 1, j);
         if (near(0.5 * (a + e), 170.0)) {
+          // (No parking on the intersection's four-lane arterial.)
           furnish_segment(b, a, e, g.wy[static_cast<std::size_t>(j)], g.wx[static_cast<std::size_t>(i)],
-                          g.wx[static_cast<std::size_t>(i + 1)], near(0.5 * (a + e), 110.0));
+                          g.wx[static_cast<std::size_t>(i + 1)], near(0.5 * (a + e), 110.0),
+                          !(intersection && j == n / 2));
         }
       }
       if (j + 1 < n) {
@@ -299,51 +323,154 @@ void build_urban(Builder& b, bool intersection) {
     return c.offset([](double) { return -kLane; });
   };
 
-  if (intersection && !route.empty()) {
+  if (intersection && !route.empty() && density > 0.0) {
+    // The ego waits in a queue on a four-lane approach, boxed in by large vehicles that start
+    // slowly around it (a scan-to-map registration is dragged by them: the "train beside you
+    // starts" illusion). Phases: cross traffic and pedestrians until t_left, then a protected
+    // left turn for the left-turn lane, then the straight and right lanes (the ego at
+    // stop_end) and the oncoming queue.
     const RouteNode& x = route.front();
-    const Vec2 cross = left(x.u_in);
+    const Vec2 u = x.u_in;
+    const Vec2 cross = left(u);
     const double stop_end = cfg.ego_stop_duration;
-    // Dense cross traffic in both directions while the ego waits.
+    const double t_left = stop_end - std::min(9.0, 0.6 * stop_end);
+    const double a_stop = -(0.5 * x.width_cross + kStopLine + kStagger);  // along u from the node
+    const double a_ego_rear = a_stop - kQueueSlot - 2.0 * kEgoHalfLength;  // the ego's rear
+    auto at = [&](double along, double lateral) { return x.p + along * u + lateral * cross; };
+    // Sizes of the heavy vehicles: buses 12 m (a city bus), trucks from random_size.
+    auto heavy = [&](bool bus) {
+      return bus ? Vec3(tr.uniform(11.5, 12.2), 2.55, tr.uniform(3.0, 3.3)) : b.random_size(ObjectClass::Truck);
+    };
+    // A vehicle standing at s = 0 of `path` until `depart`, then accelerating at `accel` (m/s^2)
+    // from standstill: a creeping start. `stops` after the first are further stops.
+    auto queued = [&](ObjectClass cls, const Vec3& size, const Path2D& path, double depart, double accel, double cruise,
+                      const std::string& profile, std::vector<Stop> stops = {}) {
+      SpeedLimits l = limits_at(cruise);
+      l.accel = accel;
+      stops.insert(stops.begin(), Stop{0.0, std::max(0.0, depart + 1.0)});
+      Actor a = b.make_actor(cls, path, SpeedProfile(path, l, stops, -1.0, 0.0), profile);
+      a.size = size;
+      a.parts = default_parts(cls, size);
+      a.z_above_surface = 0.5 * size.z();
+      return b.add(std::move(a));
+    };
+    // A queue in one lane: vehicles front to back from the stop line, 2-3 m apart; each
+    // departs `headway` s after the one ahead (and never accelerates harder than it).
+    struct Queued {
+      ObjectClass cls;
+      Vec3 size;
+      double accel;
+    };
+    auto lane_queue = [&](double stop_line, const std::vector<Queued>& q, double depart, double headway,
+                          const std::function<Path2D(double)>& path_from, const std::string& profile) {
+      double front = stop_line;
+      double accel = 10.0;
+      for (const auto& v : q) {
+        const double c = front - 0.5 * v.size.x();
+        accel = std::min(accel, v.accel);
+        queued(v.cls, v.size, path_from(c), depart, accel, cfg.traffic_speed, profile);
+        front -= v.size.x() + tr.uniform(2.0, 3.0);
+        depart += headway;
+      }
+    };
+    // Straight lane (-kLane): a truck ahead of the ego, to the far side and beyond.
+    const Vec3 truck_ahead = b.random_size(ObjectClass::Truck);
+    lane_queue(a_stop, {{ObjectClass::Truck, truck_ahead, 1.0}}, stop_end - 2.5, 0.0,
+               [&](double c) { return Path2D({at(c, -kLane), at(c + 400.0, -kLane)}); }, "queue_straight");
+    // Left-turn lane (+kLane): a car or van at the stop line, a truck beside the ego's front, a
+    // car beside its rear; into the cross street's lane towards +cross. The boxes are rigid
+    // (they turn about their centre), so the turn is tight (6 m) and starts past the stop
+    // line: a wider one would swing a truck's rear into the straight lane.
+    const ObjectClass first_left = tr.chance(0.5) ? ObjectClass::Car : ObjectClass::Van;
+    lane_queue(a_stop + kStagger, {{first_left, b.random_size(first_left), 1.4},
+                {ObjectClass::Truck, heavy(false), 1.0},
+                {ObjectClass::Car, b.random_size(ObjectClass::Car), 1.0}},
+               t_left, 1.5,
+               [&](double c) { return rounded_path({at(c, kLane), at(kLane, kLane), at(kLane, 120.0)}, 6.0); },
+               "queue_left");
+    // Right lane (-3 kLane), straight on: a van at the stop line and a bus at the stop beside
+    // the ego's front, both pulling away before the ego starts.
+    lane_queue(a_stop, {{ObjectClass::Van, b.random_size(ObjectClass::Van), 0.8}, {ObjectClass::Truck, heavy(true), 0.8}},
+               stop_end - 3.0, 1.8,
+               [&](double c) { return Path2D({at(c, -3.0 * kLane), at(c + 400.0, -3.0 * kLane)}); }, "queue_right");
+    // Behind the ego: a car and a bus that follow it on its route (with its stops, slower).
+    {
+      std::vector<Stop> later(stops.begin() + 1, stops.end());
+      double rear = a_ego_rear;
+      double depart = stop_end + 1.5;
+      for (const bool bus : {false, true}) {
+        const Vec3 size = bus ? heavy(true) : b.random_size(ObjectClass::Car);
+        rear -= tr.uniform(2.0, 3.0);
+        const double c = rear - 0.5 * size.x();
+        std::vector<Vec2> pts{at(c, -kLane)};
+        pts.insert(pts.end(), ego_path.points().begin(), ego_path.points().end());
+        // ego_path s = 0 is the ego's IMU; the follower's s = 0 is its centre: stops stay at
+        // the same s, i.e. as far behind the ego's stops as the follower is behind the ego.
+        queued(bus ? ObjectClass::Truck : ObjectClass::Car, size, Path2D(pts), depart, 1.2,
+               std::max(1.0, 0.85 * cfg.ego_speed), "queue_follow", later);
+        rear -= size.x();
+        depart += 1.5;
+      }
+    }
+    // A cyclist crossing on the cross street (on the near side: the left turners take the far one).
+    for (int k = 0; k < (count(1.0)); ++k) {
+      const Vec2 a = -cross;
+      const Path2D p = rounded_path({x.p - 80.0 * a, x.p + 80.0 * a}, 9.0).offset([](double) { return -3.0; });
+      const double v = tr.uniform(4.0, 6.0);
+      const double t0 = t_left - 2.0 - 80.0 / v - tr.uniform(0.0, 6.0);  // past the queue before t_left - 2
+      b.actor(ObjectClass::Cyclist, p, SpeedProfile::constant(t0, 0.0, v, t0 + p.length() / v), "cyclist");
+    }
+    // Cross traffic in both directions until the protected left turn, many of them heavy and
+    // at moderate speed, close in front of the queue.
+    auto cross_class = [&](Vec3& size) {
+      const double v = tr.uniform(0.0, 1.0);
+      const ObjectClass cls = v < 0.35 ? ObjectClass::Car : (v < 0.6 ? ObjectClass::Van : ObjectClass::Truck);
+      size = cls == ObjectClass::Truck ? heavy(v > 0.85) : b.random_size(cls);
+      return cls;
+    };
     for (const double sgn : {1.0, -1.0}) {
-      for (double tc = -4.0 + tr.uniform(0.0, 2.0); tc < stop_end - 3.0; tc += tr.uniform(2.5, 5.0) / std::max(0.2, density)) {
+      for (double tc = -4.0 + tr.uniform(0.0, 2.0); tc < t_left - 2.0;
+           tc += tr.uniform(2.5, 5.0) / std::max(0.2, density)) {
         const Vec2 a = sgn * cross;
         const double turn = tr.uniform(0.0, 1.0);
         // Most go straight; some turn into the ego's street, away from the ego.
-        const Vec2 out = turn < 0.8 ? a : x.u_in;
+        const Vec2 out = turn < 0.8 ? a : u;
         const Path2D p = lane_path(x.p, a, out, 100.0, 120.0);
-        const double v = tr.uniform(8.0, 13.0);
+        const double v = tr.uniform(5.0, 9.0);
         const double s_node = closest_s(p, x.p);
         SpeedProfile m(p, limits_at(v), {}, 0.0, v);
-        const double shift = tc - time_at(m, s_node);
-        m = SpeedProfile(p, limits_at(v), {}, shift, v);
-        b.actor(vehicle_class(), p, m, turn < 0.8 ? "crossing" : "turning");
+        m = SpeedProfile(p, limits_at(v), {}, tc - time_at(m, s_node), v);
+        Vec3 size;
+        const ObjectClass cls = cross_class(size);
+        Actor actor = b.make_actor(cls, p, m, turn < 0.8 ? "crossing" : "turning");
+        actor.size = size;
+        actor.parts = default_parts(cls, size);
+        actor.z_above_surface = 0.5 * size.z();
+        b.add(std::move(actor));
       }
     }
-    // Oncoming queue on the far side: waits, then drives past the ego (stop-and-go).
+    // Oncoming queue on the far side: waits, then drives past the ego (stop-and-go), out to
+    // the oncoming lane at +3 kLane on the approach.
     for (int q = 0; q < (count(3.0)); ++q) {
-      const Vec2 start = x.p + (0.5 * x.width_cross + 3.0 + 2.5 + 7.0 * q) * x.u_in;
-      const Path2D p = rounded_path({start, start - 250.0 * x.u_in}, 9.0).offset([](double) { return -kLane; });
+      const double a0 = 0.5 * x.width_cross + 3.0 + 2.5 + 7.0 * q;
+      const Vec2 start = x.p + a0 * u;
+      const Path2D p = rounded_path({start, start - 250.0 * u}, 9.0).offset([&](double s) {
+        return -kLane - 2.0 * kLane * smoothstep((s - a0 + 5.0) / 20.0);
+      });
       const Stop st{0.0, stop_end + 1.0 + 1.5 * q};
       const SpeedProfile m(p, limits_at(cfg.traffic_speed), std::span<const Stop>(&st, 1), -0.5, 0.0);
       b.actor(ObjectClass::Car, p, m, "stop_and_go");
     }
-    // Pedestrians on the crosswalk in front of the ego during the wait.
+    // Pedestrians on the crosswalk in front of the queue, done before the left turn starts.
     for (int k = 0; k < (count(5.0)); ++k) {
       const double sgn = tr.chance(0.5) ? 1.0 : -1.0;
-      const Vec2 base = x.p - (0.5 * x.width_cross + 1.5) * x.u_in + tr.uniform(-1.0, 1.0) * x.u_in;
+      const Vec2 base = x.p - (0.5 * x.width_cross + 1.5) * u + tr.uniform(-1.0, 1.0) * u;
       const double half = 0.5 * x.width_in + 2.0;
       const Path2D p({base - sgn * half * cross, base + sgn * half * cross});
       const double v = tr.uniform(1.1, 1.6);
-      const double t0 = tr.uniform(0.5, std::max(1.0, stop_end - 2.0 * half / v - 1.0));
-      b.actor(ObjectClass::Pedestrian, p, SpeedProfile::constant(t0, 0.0, v, t0 + p.length() / v), "crossing");
-    }
-    // A cyclist crossing on the cross street.
-    for (int k = 0; k < (count(1.0)); ++k) {
-      const Vec2 a = (tr.chance(0.5) ? 1.0 : -1.0) * cross;
-      const Path2D p = rounded_path({x.p - 80.0 * a, x.p + 80.0 * a}, 9.0).offset([](double) { return -3.0; });
-      const double v = tr.uniform(4.0, 6.0);
-      const double t0 = tr.uniform(0.0, std::max(0.5, stop_end - 80.0 / v));
-      b.actor(ObjectClass::Cyclist, p, SpeedProfile::constant(t0, 0.0, v, t0 + p.length() / v), "cyclist");
+      const double t_end = tr.uniform(std::min(2.0, t_left - 0.5), t_left - 0.5);
+      const double t0 = t_end - p.length() / v;
+      b.actor(ObjectClass::Pedestrian, p, SpeedProfile::constant(t0, 0.0, v, t_end), "crossing");
     }
   }
 

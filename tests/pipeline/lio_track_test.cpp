@@ -1,6 +1,7 @@
-// LIO-Track end to end on a short simulated intersection (ego waiting among crossing traffic,
-// stop-and-go objects): map-cleaning rates against the simulator's point labels and the ego APE
-// of full coupling against plain LIO (coupling none), plus the API's input checks.
+// LIO-Track end to end on a short simulated intersection (the ego waiting in a queue of large
+// vehicles that creep off around it, crossing traffic, stop-and-go objects): map-cleaning rates
+// against the simulator's point labels and the ego APE of LIO-Track against plain LIO (no
+// online filter, coupling none), plus the API's input checks.
 
 #include <gtest/gtest.h>
 
@@ -17,13 +18,13 @@
 namespace liotrack {
 namespace {
 
-// 60 frames (6 s) of the intersection preset, the ego waiting 4 s; HDL-64E with a quarter of
-// its columns to keep the suite fast. Rendered once for every test of this file.
+// 60 frames (6 s) of the intersection preset, the ego waiting 4 s in its queue of large
+// vehicles; the full HDL-64E (with a quarter of its columns the boxed-in sweeps have fewer
+// than the 30 correspondences registration needs). Rendered once for every test of this file.
 const SimDataset& intersection() {
   static const SimDataset data = [] {
     ScenarioConfig sc = scenario_preset(SceneKind::Intersection);
     sc.lidar = lidar_preset("hdl64");
-    sc.lidar.azimuth_steps /= 4;
     sc.duration = 6.0;
     sc.ego_stop_duration = 4.0;
     return SimDataset(simulate(sc));
@@ -36,12 +37,13 @@ struct PipelineRun {
   double ape = 0.0;  // m, translation RMSE, SE(3)-aligned
 };
 
-PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency) {
+PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency, bool online = true) {
   const SimDataset& data = intersection();
   LioTrackConfig cfg;
   cfg.odometry = odometry_preset("default");
   cfg.joint.coupling = mode;
   cfg.corridor.map_latency = map_latency;
+  cfg.corridor.online = online;
   PipelineRun r;
   r.result = run_lio_track(data, cfg);
   Trajectory gt;
@@ -56,6 +58,7 @@ PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.ma
 }
 
 TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
+  const PipelineRun plain = run_mode(CouplingMode::None, 0.0, false);  // plain LIO + tracker
   const PipelineRun none = run_mode(CouplingMode::None);
   const PipelineRun full = run_mode(CouplingMode::Full);
   const PipelineRun at_capture = run_mode(CouplingMode::Full, 0.0);
@@ -70,30 +73,37 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndDoesNotHurtTheEgo) {
   const MapCleaningResult off = map_cleaning(r, CleaningMode::Offline);
   const MapCleaningResult both = map_cleaning(r, CleaningMode::Both);
   const MapCleaningResult cap = map_cleaning(at_capture.result, CleaningMode::Online);
-  std::printf("APE none %.4f full %.4f; online PR %.4f RR %.4f (at capture only: PR %.4f RR %.4f); offline PR %.4f "
+  std::printf("APE plain %.4f none %.4f full %.4f; online PR %.4f RR %.4f (at capture only: PR %.4f RR %.4f); offline PR %.4f "
               "RR %.4f; both PR %.4f RR %.4f\n",
-              none.ape, full.ape, on.preservation_rate, on.rejection_rate, cap.preservation_rate, cap.rejection_rate,
+              plain.ape, none.ape, full.ape, on.preservation_rate, on.rejection_rate, cap.preservation_rate, cap.rejection_rate,
               off.preservation_rate, off.rejection_rate, both.preservation_rate, both.rejection_rate);
   int coupled = 0;
   for (const int c : r.num_coupled) coupled += c;
   EXPECT_GT(coupled, 0);  // the rule admitted objects
-  // Limits: the measured values (offline PR 0.9858, RR 0.9513; online with the 1 s map latency
-  // PR 0.9856, RR 0.9440; online at capture only PR 0.9964, RR 0.6882; APE none 0.0401 m, full
-  // 0.0396 m) less a margin of 0.005 on PR, 0.03 on RR; the full coupling may be up to 3 mm
-  // worse here (60 sweeps, decimated: it was 1.1 mm worse before the GNSS start velocity).
-  EXPECT_GE(off.preservation_rate, 0.980);
-  EXPECT_GE(off.rejection_rate, 0.920);
-  EXPECT_GE(on.preservation_rate, 0.980);
-  EXPECT_GE(on.rejection_rate, 0.914);
-  EXPECT_GE(cap.preservation_rate, 0.991);
-  EXPECT_GE(cap.rejection_rate, 0.659);
+  // Limits: the measured values (2026-12-15, the queue scene; offline PR 0.9912, RR 0.8324;
+  // online with the 1 s map latency PR 0.9893, RR 0.8203; online at capture only PR 0.9934, RR
+  // 0.6569; APE plain 0.0798 m, none 0.0300 m, full 0.0331 m) less a margin of 0.005 on PR,
+  // 0.03 on RR. RR is low on these 6 s: the two vehicles behind the ego start at 5.5 and 7 s,
+  // so their points are dynamic by label but the pipeline cannot see them move (the 300-sweep
+  // figures are in docs/benchmarks.md).
+  EXPECT_GE(off.preservation_rate, 0.986);
+  EXPECT_GE(off.rejection_rate, 0.802);
+  EXPECT_GE(on.preservation_rate, 0.984);
+  EXPECT_GE(on.rejection_rate, 0.790);
+  EXPECT_GE(cap.preservation_rate, 0.988);
+  EXPECT_GE(cap.rejection_rate, 0.626);
   // The latency check removes the first k updates of the tracks that turned dynamic; offline
   // also removes stops before a track was known to move and the track starts.
-  EXPECT_GT(on.rejection_rate, cap.rejection_rate + 0.2);
+  EXPECT_GT(on.rejection_rate, cap.rejection_rate + 0.12);
   EXPECT_GE(off.rejection_rate, on.rejection_rate);
   // The map latency changes neither the ego nor the tracks.
   EXPECT_EQ(at_capture.ape, full.ape);
-  EXPECT_LE(full.ape, none.ape + 0.003);
+  // The vehicles creeping off around the waiting ego drag plain LIO; with their points removed
+  // before registration the ego error falls by more than 40 % (measured 59 %). Full coupling
+  // against the online filter alone: within 5 mm here (3 mm worse on these 60 sweeps, 0.2 mm
+  // better over 300).
+  EXPECT_LT(full.ape, 0.6 * plain.ape);
+  EXPECT_LE(full.ape, none.ape + 0.005);
   EXPECT_LT(full.ape, 0.06);
 }
 
