@@ -13,6 +13,7 @@ void CorridorConfig::validate() const {
   require(std::isfinite(margin) && margin >= 0.0 && margin < 5.0, "margin", "must be in [0, 5) m");
   require(std::isfinite(ground_clearance) && ground_clearance >= 0.0 && ground_clearance <= margin + 1.0,
           "ground_clearance", "must be in [0, margin + 1] m");
+  require(std::isfinite(ground_margin) && ground_margin >= 0.0, "ground_margin", "must be >= 0 m");
   require(std::isfinite(max_coast) && max_coast >= 0.0, "max_coast", "must be >= 0 s");
   require(std::isfinite(max_extrapolation) && max_extrapolation >= 0.0, "max_extrapolation", "must be >= 0 s");
   require(std::isfinite(max_gap) && max_gap > 0.0, "max_gap", "must be > 0 s");
@@ -47,17 +48,21 @@ void add_box(Aabb3& a, const SE3& T_frame_world, const SE3& T_world_obj, const V
 }
 
 // Eq. 14's membership test: p inside the box (half extents `half`) at T_world_obj grown to
-// `half_grown`; in the ring outside the box's footprint only from `clearance` above its bottom.
-bool inside(const SE3& T_world_obj, const Vec3& half, const Vec3& half_grown, double clearance, const Vec3& p_world) {
+// `half_grown`; outside the box's footprint grown by `ground.y()` only from `ground.x()` above
+// its bottom (the ground around the vehicle).
+bool inside(const SE3& T_world_obj, const Vec3& half, const Vec3& half_grown, const Vec2& ground, const Vec3& p_world) {
   const Vec3 q = T_world_obj.so3().inverse() * (p_world - T_world_obj.translation());
   if (!(q.cwiseAbs().array() <= half_grown.array()).all()) return false;
-  if (q.z() >= clearance - half.z()) return true;
-  return std::abs(q.x()) <= half.x() && std::abs(q.y()) <= half.y();
+  if (q.z() >= ground.x() - half.z()) return true;
+  return std::abs(q.x()) <= half.x() + ground.y() && std::abs(q.y()) <= half.y() + ground.y();
 }
 
 }  // namespace
 
-CorridorFilter::CorridorFilter(const CorridorConfig& config) : config_(config) { config_.validate(); }
+CorridorFilter::CorridorFilter(const CorridorConfig& config)
+    : config_(config), ground_(config.ground_clearance, config.ground_margin) {
+  config_.validate();
+}
 
 // The box grows along its own axes by |v| time_margin: a detection is taken when the beam
 // crossed the object, anywhere in the sweep, but stamped at the sweep's time.
@@ -90,7 +95,7 @@ std::vector<std::uint8_t> CorridorFilter::filter_sweep(const PointCloud& sweep, 
       if (!keep[i] || !box_lidar.contains(sweep.points[i])) continue;
       const double t = stamp + (sweep.has_time() ? static_cast<double>(sweep.time[i]) : 0.0);
       const SE3 T_world_obj = o.T_world_obj * SE3::exp(o.xi * (t - o.t));
-      if (inside(T_world_obj, 0.5 * o.size, half, config_.ground_clearance, T_world_lidar * sweep.points[i])) keep[i] = 0;
+      if (inside(T_world_obj, 0.5 * o.size, half, ground_, T_world_lidar * sweep.points[i])) keep[i] = 0;
     }
   }
   return keep;
@@ -137,7 +142,7 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
       const double s = b.t > a.t ? std::clamp((times[i] - a.t) / (b.t - a.t), 0.0, 1.0) : 0.0;
       const SE3 T = a.T_world_obj.interpolate_decoupled(b.T_world_obj, s);
       const Vec3 box = 0.5 * ((1.0 - s) * a.box.size + s * b.box.size);
-      if (inside(T, box, box + mm, config_.ground_clearance, points_world[i])) removed[i] = 1;
+      if (inside(T, box, box + mm, ground_, points_world[i])) removed[i] = 1;
     }
   };
   // Beyond an end of the corridor (before its first or after its last point): the end box moved
@@ -149,7 +154,7 @@ std::vector<std::uint8_t> CorridorFilter::filter_map(std::span<const Vec3> point
     for (auto it = first_at(t0); it != order.end() && times[*it] <= t1; ++it) {
       const std::size_t i = *it;
       if (removed[i] || !bounds.contains(points_world[i])) continue;
-      if (inside(end.T_world_obj * SE3::exp(xi * (times[i] - end.t)), 0.5 * end.box.size, half, config_.ground_clearance,
+      if (inside(end.T_world_obj * SE3::exp(xi * (times[i] - end.t)), 0.5 * end.box.size, half, ground_,
                  points_world[i])) {
         removed[i] = 1;
       }

@@ -36,7 +36,7 @@ TEST(DemoCommand, ShortDemoEvaluatesDriveAndHarbourAndWritesOneReport) {
   // outside the joint graph).
   EXPECT_GT(m["drive.mot.car.clear.mota"].get<double>(), 0.4);
   // Corridor map cleaning against the simulator's point labels (measured: offline rejection
-  // 0.966 and preservation 0.999 over these 60 sweeps; 0.983 / 0.994 over 200).
+  // 0.942 and preservation 1.000 over these 60 sweeps; 200 sweeps in docs/benchmarks.md).
   EXPECT_GT(m["drive.map_cleaning.offline.rejection_rate"].get<double>(), 0.9);
   EXPECT_GT(m["drive.map_cleaning.offline.preservation_rate"].get<double>(), 0.98);
   EXPECT_GT(m["drive.objects_per_sweep.mean"].get<double>(), 0.5);  // measured 1.0

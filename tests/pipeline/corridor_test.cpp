@@ -86,15 +86,16 @@ TEST(CorridorFilter, OnlineRemovesPointsInsideTheBoxAtTheirCaptureTime) {
   EXPECT_EQ(timed.filter_sweep(front, 0.0, T_world_lidar, objects), (std::vector<std::uint8_t>{0, 1, 1}));
 }
 
-// The ground around a vehicle: in the margin ring outside the box's footprint a point is
-// removed only from ground_clearance above the box's bottom; under the footprint the box
-// reaches down by the full margin. Box at t = 0: x in [-2, 2], y in [-1, 1], z in [0, 1.5];
+// The ground around a vehicle: in the margin ring outside the box's footprint (grown by
+// ground_margin) a point is removed only from ground_clearance above the box's bottom; under
+// that footprint the box reaches down by the full margin. Box at t = 0: x in [-2, 2], y in [-1, 1], z in [0, 1.5];
 // margin 0.3, clearance 0.2. Online and offline (a corridor standing still) alike.
 TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
   CorridorConfig cfg;
   cfg.margin = 0.3;
   cfg.time_margin = 0.0;
   cfg.ground_clearance = 0.2;
+  cfg.ground_margin = 0.0;
   cfg.k_steps = 2;
   const std::vector<Vec3> pts = {
       {2.25, 0.0, 0.0},    // ring in front, at the bottom: kept
@@ -120,6 +121,13 @@ TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
   std::vector<std::uint8_t> removed_expected;
   for (const std::uint8_t k : keep_expected) removed_expected.push_back(k ? 0 : 1);
   EXPECT_EQ(CorridorFilter(cfg).filter_map(pts, times, std::vector<ObjectCorridor>{c}), removed_expected);
+
+  // ground_margin 0.25: low points within 0.25 m of the footprint go too (the front point at
+  // 0.25 m, the side point at 0.2 m), the others as before.
+  cfg.ground_margin = 0.25;
+  EXPECT_EQ(CorridorFilter(cfg).filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}),
+            (std::vector<std::uint8_t>{0, 0, 0, 0, 0, 1, 0}));
+  cfg.ground_margin = 0.0;
 
   // Clearance 0: the ring from the box's bottom up (the points at z = 0 go, the side point
   // 0.1 m below the bottom stays).
@@ -243,6 +251,9 @@ TEST(CorridorConfig, RejectsBadValues) {
     c.ground_clearance = -0.1;
     EXPECT_THROW(c.validate(), ConfigError);
     c.ground_clearance = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(c.validate(), ConfigError);
+    c.ground_clearance = 0.1;
+    c.ground_margin = -0.1;
     EXPECT_THROW(c.validate(), ConfigError);
   }
   CorridorConfig c;

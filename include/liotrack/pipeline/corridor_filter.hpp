@@ -32,10 +32,11 @@ struct CorridorConfig {
   int k_steps = 3;             ///< a track is dynamic once it moved at more than k updates
   double moving_speed = 0.5;   ///< m/s, an update counts as "in motion" above this ESKF speed
   double margin = 0.5;         ///< m, boxes grow by this on every side
-  /// m: outside the box's own footprint (in the margin ring) a point is removed only this
-  /// far above the box's bottom or higher, so that the ground around a vehicle stays; under
-  /// the footprint the box reaches down by the full margin (wheels, a low box estimate).
-  double ground_clearance = 0.2;
+  /// m: outside the box's footprint grown by ground_margin a point is removed only this far
+  /// above the box's bottom or higher, so that the ground around a vehicle stays; under that
+  /// footprint the box reaches down by the full margin (wheels, a low box estimate).
+  double ground_clearance = 0.1;
+  double ground_margin = 0.2;  ///< m, footprint growth within which low points are still removed
   double time_margin = 0.1;    ///< s, boxes also grow by |v| times this along their axes
   double max_coast = 0.5;      ///< s, online: tracks not updated for longer are not used
   double max_extrapolation = 1.0;   ///< s, offline: a corridor reaches this far before/after its ends (CLAV)
@@ -53,6 +54,7 @@ struct CorridorConfig {
     v("moving_speed", moving_speed, "m/s, speed from which an update counts as in motion");
     v("margin", margin, "m, box growth on every side");
     v("ground_clearance", ground_clearance, "m, above the box bottom: lowest point removed outside the footprint");
+    v("ground_margin", ground_margin, "m, footprint growth within which low points are still removed");
     v("time_margin", time_margin, "s, box growth by |velocity| times this (detection timing)");
     v("max_coast", max_coast, "s, online: age of the last update of a track used");
     v("max_extrapolation", max_extrapolation, "s, offline: reach beyond the corridor's ends");
@@ -106,6 +108,7 @@ class CorridorFilter {
 
  private:
   CorridorConfig config_;
+  Vec2 ground_;  // ground_clearance, ground_margin
 };
 
 }  // namespace liotrack
