@@ -14,6 +14,7 @@
 
 #include "liotrack/sim/simulator.hpp"
 #include "liotrack/sim/world_builder.hpp"
+#include "overlap_check.hpp"
 
 namespace liotrack {
 namespace {
@@ -104,21 +105,7 @@ TEST(Intersection, NoRoadUsersOverlapAroundTheQueue) {
   // scenario-wide check is in scenario_test): no two active boxes overlap by more than 0.1 m.
   const ScenarioConfig c = scenario_preset(SceneKind::Intersection);
   const World w = build_world(c);
-  for (double t = 0.007; t <= c.ego_stop_duration + 15.0; t += 0.1) {
-    std::vector<Box3> boxes;
-    for (const auto& a : w.actors) {
-      const ActorState s = a.state(t, w.scene);
-      if (s.active) boxes.push_back(a.box(s));
-    }
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      for (std::size_t j = 0; j < boxes.size(); ++j) {
-        if (i == j || (boxes[i].center - boxes[j].center).norm() > 20.0) continue;
-        Box3 tall = boxes[j];
-        tall.size.z() = 100.0;
-        for (const auto& corner : boxes[i].corners()) ASSERT_FALSE(tall.contains(corner, -0.1)) << t << " " << i << " " << j;
-      }
-    }
-  }
+  liotrack::testing::expect_no_overlaps(w, 0.007, c.ego_stop_duration + 15.0, 0.1);
 }
 
 TEST(Intersection, MovingObjectsFillMostOfTheSweepWhileTheEgoWaits) {

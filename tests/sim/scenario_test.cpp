@@ -10,6 +10,7 @@
 
 #include "liotrack/sim/scenario_config.hpp"
 #include "liotrack/sim/world_builder.hpp"
+#include "overlap_check.hpp"
 #include "testing/testing.hpp"
 
 namespace liotrack {
@@ -17,27 +18,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-/// Brute force at times between the builder's 0.02 s samples: no two active road users'
-/// footprints overlap by more than 0.1 m (the builder keeps 0.3 m between them at its samples).
 void expect_no_overlaps(const World& w, double duration) {
-  for (double t = 0.013; t <= duration; t += 0.25) {
-    std::vector<Box3> boxes;
-    for (const auto& a : w.actors) {
-      const ActorState s = a.state(t, w.scene);
-      if (s.active) boxes.push_back(a.box(s));
-    }
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      for (std::size_t j = 0; j < boxes.size(); ++j) {
-        if (j == i) continue;
-        // Corner containment (overlaps of boxes of very different sizes may show only one way).
-        for (const auto& c : boxes[i].corners()) {
-          Box3 flat = boxes[j];
-          flat.size.z() = 100.0;
-          ASSERT_FALSE(flat.contains(c, -0.1)) << "t " << t << " boxes " << i << " " << j;
-        }
-      }
-    }
-  }
+  liotrack::testing::expect_no_overlaps(w, 0.013, duration, 0.25);
 }
 
 TEST(Scenario, UrbanHasTheRequiredTraffic) {
