@@ -98,7 +98,10 @@ DemoConfig demo_config(const DemoOptions& opts) {
   DemoConfig c;
   c.drive.input.sim = scenario_preset(parse_scene(opts.scene, "--scene"));
   c.drive.input.sim.seed = opts.seed;
-  c.drive.input.sim.duration = static_cast<double>(opts.frames) / c.drive.input.sim.rate;
+  if (set_duration(c.drive.input.sim, static_cast<double>(opts.frames) / c.drive.input.sim.rate)) {
+    spdlog::warn("demo: --frames {}: the intersection's wait is shortened to {} s (half the sequence)", opts.frames,
+                 c.drive.input.sim.ego_stop_duration);
+  }
   c.drive.odometry = odometry_preset("default");
   c.drive.kitti_odometry.lengths = {10, 20, 50, 100};  // short simulated drives
   c.harbour.seed = opts.seed;

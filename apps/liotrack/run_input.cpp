@@ -1,6 +1,7 @@
 #include "run_input.hpp"
 
 #include <filesystem>
+#include <sstream>
 
 #include "liotrack/core/errors.hpp"
 #include "liotrack/io/sim_layout.hpp"
@@ -89,7 +90,12 @@ std::unique_ptr<Dataset> open_input(const InputOptions& o, const InputConfig& co
       break;
     case InputKind2::SimScene: {
       ScenarioConfig sc = config.sim;
-      if (o.frames > 0) sc.duration = static_cast<double>(o.frames) / sc.rate;
+      if (o.frames > 0 && set_duration(sc, static_cast<double>(o.frames) / sc.rate)) {
+        std::ostringstream os;
+        os << "--frames " << o.frames << ": the intersection's wait is shortened to " << sc.ego_stop_duration
+           << " s (half the sequence) so that the ego still drives on";
+        warn(warnings, os.str());
+      }
       ds = std::make_unique<SimDataset>(std::make_shared<Simulator>(sc));
       break;
     }

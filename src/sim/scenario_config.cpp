@@ -2,8 +2,9 @@
 
 #include <cmath>
 #include <numbers>
-#include <tuple>
+#include <stdexcept>
 #include <string>
+#include <tuple>
 
 namespace liotrack {
 
@@ -102,6 +103,16 @@ LidarConfig lidar_preset(std::string_view name) {
     throw ConfigError("lidar.model", "unknown LiDAR preset '" + std::string(name) + "' (hdl64, vlp16, helios32)");
   }
   return c;
+}
+
+bool set_duration(ScenarioConfig& config, double duration) {
+  if (!(std::isfinite(duration) && duration > 0.0)) {
+    throw std::invalid_argument("set_duration: the duration must be positive, got " + std::to_string(duration));
+  }
+  config.duration = duration;
+  if (config.scene != SceneKind::Intersection || config.ego_stop_duration < duration) return false;
+  config.ego_stop_duration = 0.5 * duration;
+  return true;
 }
 
 ScenarioConfig scenario_preset(SceneKind scene) {

@@ -227,5 +227,24 @@ TEST(Scenario, PresetsValidateAndBadValuesNameTheirField) {
   EXPECT_THROW(build_world(c), ConfigError);
 }
 
+TEST(Scenario, SetDurationKeepsTheIntersectionsWaitInside) {
+  ScenarioConfig urban = scenario_preset(SceneKind::Urban);
+  const double stop = urban.ego_stop_duration;
+  EXPECT_FALSE(set_duration(urban, 5.0));
+  EXPECT_EQ(urban.duration, 5.0);
+  EXPECT_EQ(urban.ego_stop_duration, stop);
+  ScenarioConfig x = scenario_preset(SceneKind::Intersection);  // waits 15 s
+  EXPECT_FALSE(set_duration(x, 30.0));
+  EXPECT_EQ(x.ego_stop_duration, 15.0);
+  EXPECT_TRUE(set_duration(x, 6.0));  // 60 frames: the wait becomes 3 s
+  EXPECT_EQ(x.duration, 6.0);
+  EXPECT_EQ(x.ego_stop_duration, 3.0);
+  EXPECT_NO_THROW(x.validate());
+  EXPECT_TRUE(set_duration(x, 3.0));  // exactly the wait: halved again
+  EXPECT_EQ(x.ego_stop_duration, 1.5);
+  EXPECT_THROW(set_duration(x, 0.0), std::invalid_argument);
+  EXPECT_THROW(set_duration(x, std::nan("")), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace liotrack

@@ -109,6 +109,11 @@ struct ScenarioConfig {
 
 /// The defaults of a scene (the values of config/sim/<scene>.yaml).
 [[nodiscard]] ScenarioConfig scenario_preset(SceneKind scene);
+
+/// Shortens (or lengthens) a scenario to `duration` s. The intersection's wait must end within
+/// the scenario: a wait that no longer fits becomes half the duration. Returns true when the
+/// wait was changed (the CLI warns). Throws std::invalid_argument for a duration <= 0.
+bool set_duration(ScenarioConfig& config, double duration);
 /// Sensor presets "hdl64", "vlp16", "helios32" (config/sim/<name>.yaml); throws ConfigError.
 [[nodiscard]] LidarConfig lidar_preset(std::string_view name);
 
