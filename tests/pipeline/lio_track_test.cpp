@@ -100,9 +100,10 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndTheFilterFreesTheEgo) {
   EXPECT_EQ(at_capture.ape, full.ape);
   // The vehicles creeping off around the waiting ego drag plain LIO; with their points removed
   // before registration (the online corridor filter) the ego error falls by more than half
-  // (measured 72 %). The tight coupling on top is not asserted: on this scene it was 3-21 mm
-  // worse than the filter alone in runs that differ only in corridor parameters (an open
-  // point, docs/lio_track.md); the absolute bound catches a broken joint graph.
+  // (measured 72 %). The tight coupling on top is not asserted: here it is 21 mm worse than
+  // the filter alone (0.0428 against 0.0220 m), and on this scene its effect changes sign with
+  // single corridor or joint keys (an open point, docs/lio_track.md); the absolute bound
+  // catches a broken joint graph.
   EXPECT_LT(none.ape, 0.5 * plain.ape);
   EXPECT_LT(full.ape, 0.06);
 }
