@@ -309,6 +309,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     bool has_gt = false;
     for (const auto& g : track_input.gt) has_gt = has_gt || !g.empty();
     if (!has_gt) track_input.gt.clear();
+    if (track_input.kind == InputKind::Simulator) to_detector_classes(track_input.gt);
     const SequenceMetrics sm = evaluate_run(track_input, track_run, config.tracking_eval, warnings);
     out.mot = sm;
     flatten(sm.reference_free, "reference_free", m);

@@ -22,8 +22,12 @@ namespace {
 
 bool dataset_poses(const std::string& v) { return v == "oxts" || v == "gt"; }
 
-// The simulated detector reports vans and trucks as cars: evaluate against the classes it can
-// report, else every truck tracked as a Car would be a false positive and a missed Truck.
+std::string sim_name(const ScenarioConfig& c) {
+  return std::string(to_string(c.scene)) + "-" + std::to_string(c.seed);
+}
+
+}  // namespace
+
 void to_detector_classes(std::vector<std::vector<Object3D>>& gt) {
   for (auto& frame : gt) {
     for (Object3D& o : frame) {
@@ -31,12 +35,6 @@ void to_detector_classes(std::vector<std::vector<Object3D>>& gt) {
     }
   }
 }
-
-std::string sim_name(const ScenarioConfig& c) {
-  return std::string(to_string(c.scene)) + "-" + std::to_string(c.seed);
-}
-
-}  // namespace
 
 std::size_t pose_file_columns(const fs::path& path) {
   std::ifstream in(path);

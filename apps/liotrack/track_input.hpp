@@ -61,6 +61,11 @@ TrackInput load_detections_input(const std::filesystem::path& detections, const 
                                  const std::filesystem::path& labels, double frame_period,
                                  const PoseSource& poses, const WarningSink& warnings);
 
+/// Maps simulator ground-truth classes to those the simulated detector reports (Van, Truck ->
+/// Car; DetectorModel::detected_class): else every truck tracked as a Car would be a false
+/// positive and a missed Truck. Every simulator input (folder, in memory, `liotrack run`) uses it.
+void to_detector_classes(std::vector<std::vector<Object3D>>& gt);
+
 /// Columns of the first non-comment line of a pose file: 8 for TUM, 12 for KITTI 3x4. Throws
 /// InputError naming the file when it cannot be read or has no pose line.
 std::size_t pose_file_columns(const std::filesystem::path& path);

@@ -39,6 +39,23 @@ TEST(RunCommand, SimulatedUrbanWritesEveryOutputAndTracksTheGroundTruth) {
   EXPECT_NE(r.out.find("  tracking "), std::string::npos) << r.out;
 }
 
+// The queue of the intersection is mostly trucks, vans and buses, which the simulated detector
+// reports as cars. `run` must score them as cars (as `track` does): before that fix they were
+// 961 false positives and Car MOTA -0.22 on 300 sweeps. Measured on 40 sweeps: 298 ground-truth
+// Car objects, 215 TP, 0 FP, MOTA 0.72.
+TEST(RunCommand, SimulatedTrucksAndVansAreScoredAsTheDetectorsCars) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  const fs::path out = dir / "run";
+  const ExeResult r = run_exe("run --sim-scene intersection --frames 40 --no-report --out " + out.string() + " -q", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto m = read_json(out / "metrics.json");
+  const double tp = m["mot.car.clear.tp"].get<double>();
+  EXPECT_GT(m["mot.car.clear.gt_objects"].get<double>(), 250.0);  // 7-8 vehicles of the queue in view
+  EXPECT_GT(tp, 150.0);
+  EXPECT_LE(m["mot.car.clear.fp"].get<double>(), 0.02 * tp);
+  EXPECT_GT(m["mot.car.clear.mota"].get<double>(), 0.6);
+}
+
 TEST(RunCommand, KittiLidarOnlyOn30Sweeps) {
   LIOTRACK_REQUIRE_KITTI(kitti);
   const fs::path dir = liotrack::testing::temp_dir();
