@@ -9,7 +9,8 @@
 //   build/bench/pipeline_bench --eval kitti [modes]
 //   build/bench/pipeline_bench --figure sim intersection frames out.png  (Fig. 4 style before/after)
 // Environment (parameter studies, sim): LIOTRACK_CORRIDOR_MARGIN, LIOTRACK_CORRIDOR_EXTRAPOLATION,
-// LIOTRACK_CORRIDOR_K, LIOTRACK_REPORT_ESKF, LIOTRACK_NO_FEEDBACK; LIOTRACK_DYNAMIC_SHARE prints
+// LIOTRACK_CORRIDOR_K, LIOTRACK_REPORT_ESKF, LIOTRACK_NO_FEEDBACK, LIOTRACK_NO_ESKF_PRIOR, LIOTRACK_REGISTRATION_ALL
+// (0/1: corridor.registration_all_tracks); LIOTRACK_DYNAMIC_SHARE prints
 // the dynamic-point share of the sweeps; LIOTRACK_CLEANING_DETAIL the map points per label and
 // how far the missed ones lie outside the corridors.
 
@@ -311,12 +312,15 @@ int run_eval(int argc, char** argv) {
     const SimDataset data(sim);
     LioTrackConfig base;
     base.odometry = odometry_preset("default");
+    base.tracker = TrackerConfig::kitti_pointrcnn(TrackerMethod::LioTrack);  // as `liotrack run` (RunConfig)
     // Corridor overrides for parameter studies (docs/benchmarks.md).
     if (const char* m = std::getenv("LIOTRACK_CORRIDOR_MARGIN")) base.corridor.margin = std::atof(m);
     if (const char* e = std::getenv("LIOTRACK_CORRIDOR_EXTRAPOLATION")) base.corridor.max_extrapolation = std::atof(e);
     if (const char* k = std::getenv("LIOTRACK_CORRIDOR_K")) base.corridor.k_steps = std::atoi(k);
     if (std::getenv("LIOTRACK_REPORT_ESKF")) base.joint.report_optimized = false;
     if (std::getenv("LIOTRACK_NO_FEEDBACK")) base.joint.velocity_feedback = false;
+    if (std::getenv("LIOTRACK_NO_ESKF_PRIOR")) base.joint.eskf_prior = false;
+    if (const char* a = std::getenv("LIOTRACK_REGISTRATION_ALL")) base.corridor.registration_all_tracks = std::atoi(a) != 0;
     std::printf("sim %s, %zu frames, HDL-64E\n", scene.c_str(), data.size());
     print_header();
     for (const auto& m : modes) print_row(evaluate(data, mode_config(base, m), m, false, {}));
@@ -329,6 +333,8 @@ int run_eval(int argc, char** argv) {
   LioTrackConfig base;
   base.odometry = odometry_preset("kitti");
   base.tracker = TrackerConfig::kitti_pointrcnn(TrackerMethod::LioTrack);
+  if (std::getenv("LIOTRACK_NO_ESKF_PRIOR")) base.joint.eskf_prior = false;
+  if (const char* a = std::getenv("LIOTRACK_REGISTRATION_ALL")) base.corridor.registration_all_tracks = std::atoi(a) != 0;
   const auto modes = split(argc > 3 ? argv[3] : "plain,none,loose,full");
   std::printf("KITTI 0000, %zu frames, PointRCNN\n", data.size());
   print_header();

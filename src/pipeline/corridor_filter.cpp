@@ -19,6 +19,82 @@ void CorridorConfig::validate() const {
   require(std::isfinite(max_gap) && max_gap > 0.0, "max_gap", "must be > 0 s");
   require(std::isfinite(moving_speed) && moving_speed >= 0.0, "moving_speed", "must be >= 0 m/s");
   require(std::isfinite(time_margin) && time_margin >= 0.0 && time_margin <= 1.0, "time_margin", "must be in [0, 1] s");
+  require(std::isfinite(stitch_gate) && stitch_gate >= 0.0, "stitch_gate", "must be >= 0 m");
+  require(std::isfinite(stitch_displacement) && stitch_displacement >= 0.0, "stitch_displacement", "must be >= 0 m");
+}
+
+std::vector<ObjectCorridor> stitch_corridors(std::span<const ObjectCorridor> corridors, const CorridorConfig& config) {
+  config.validate();
+  std::vector<ObjectCorridor> out;
+  if (config.stitch_gate <= 0.0) {
+    out.assign(corridors.begin(), corridors.end());
+    return out;
+  }
+  // Corridors with points, by start time.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < corridors.size(); ++i) {
+    if (!corridors[i].points.empty()) order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return corridors[a].points.front().t < corridors[b].points.front().t;
+  });
+  // Every admissible (earlier P, later C) pair with its distance, then the nearest pairs first,
+  // each corridor with at most one successor and one predecessor.
+  struct Link {
+    double d;
+    std::size_t p, c;
+  };
+  std::vector<Link> links;
+  std::vector<std::size_t> by_end = order;  // candidates P by end time
+  const auto end_t = [&](std::size_t i) { return corridors[i].points.back().t; };
+  std::sort(by_end.begin(), by_end.end(), [&](std::size_t a, std::size_t b) { return end_t(a) < end_t(b); });
+  for (const std::size_t c : order) {
+    const CorridorPoint& first = corridors[c].points.front();
+    auto it = std::lower_bound(by_end.begin(), by_end.end(), first.t - config.max_gap,
+                               [&](std::size_t i, double t) { return end_t(i) < t; });
+    for (; it != by_end.end() && end_t(*it) < first.t; ++it) {
+      const std::size_t p = *it;
+      const ObjectCorridor& P = corridors[p];
+      if (p == c || P.cls != corridors[c].cls) continue;
+      const CorridorPoint& end = P.points.back();
+      const double dt = first.t - end.t;
+      if (!(dt > 0.0) || dt > config.max_gap) continue;
+      Vec3 v = Vec3::Zero();
+      if (P.points.size() >= 2) {
+        const CorridorPoint& before = P.points[P.points.size() - 2];
+        if (end.t > before.t) v = (end.T_world_obj.translation() - before.T_world_obj.translation()) / (end.t - before.t);
+      }
+      const double d = (end.T_world_obj.translation() + v * dt - first.T_world_obj.translation()).head<2>().norm();
+      if (d <= config.stitch_gate) links.push_back({d, p, c});
+    }
+  }
+  std::sort(links.begin(), links.end(), [](const Link& a, const Link& b) { return a.d < b.d; });
+  const std::size_t none = corridors.size();
+  std::vector<std::size_t> next(corridors.size(), none);
+  std::vector<bool> has_prev(corridors.size(), false);
+  for (const Link& l : links) {
+    if (next[l.p] != none || has_prev[l.c]) continue;
+    next[l.p] = l.c;
+    has_prev[l.c] = true;
+  }
+  for (const std::size_t head : order) {
+    if (has_prev[head]) continue;
+    ObjectCorridor joined = corridors[head];
+    for (std::size_t c = next[head]; c != none; c = next[c]) {
+      joined.points.insert(joined.points.end(), corridors[c].points.begin(), corridors[c].points.end());
+      joined.moving_updates += corridors[c].moving_updates;
+    }
+    if (next[head] != none) {
+      const CorridorPoint& a = joined.points.front();
+      const CorridorPoint& b = joined.points.back();
+      const double travel = (b.T_world_obj.translation() - a.T_world_obj.translation()).head<2>().norm();
+      if (travel >= config.stitch_displacement && b.t > a.t && travel / (b.t - a.t) > config.moving_speed) {
+        joined.moving_updates = std::max(joined.moving_updates, config.k_steps + 1);
+      }
+    }
+    out.push_back(std::move(joined));
+  }
+  return out;
 }
 
 namespace {

@@ -92,13 +92,19 @@ struct LioTrack::Impl {
   std::vector<std::uint8_t> filter(const PointCloud& sweep, double stamp, const SE3& T_pred) {
     Stopwatch w;
     std::vector<std::uint8_t> keep;
+    std::vector<std::uint8_t> keep_registration;
     if (cfg.corridor.online && tracking_on()) {
       std::vector<MovingObject> moving;
+      std::vector<MovingObject> standing;  // registration_all_tracks: the other recent tracks
       for (const Track& tr : tracker.tracks()) {
+        if (!tr.eskf() || stamp - tr.t_update > cfg.corridor.max_coast) continue;
         const auto c = corridors.find(tr.id);
-        if (c == corridors.end() || !corridor.dynamic(c->second.moving_updates) || !tr.eskf()) continue;
-        if (stamp - tr.t_update > cfg.corridor.max_coast) continue;
+        const bool dynamic = c != corridors.end() && corridor.dynamic(c->second.moving_updates);
         MovingObject m{tr.id, tr.eskf()->pose(), tr.eskf()->velocity(), tr.box().size, tr.t_predict};
+        if (!dynamic) {
+          if (cfg.corridor.registration_all_tracks) standing.push_back(m);
+          continue;
+        }
         const auto it = window.objects().find(tr.id);
         if (it != window.objects().end() && !it->second.states.empty() &&
             it->second.states.back().t >= tr.t_update) {
@@ -109,6 +115,10 @@ struct LioTrack::Impl {
         moving.push_back(m);
       }
       keep = corridor.filter_sweep(sweep, stamp, T_pred, moving);
+      if (!standing.empty()) {
+        keep_registration = corridor.filter_sweep(sweep, stamp, T_pred, standing);
+        for (std::size_t i = 0; i < keep.size(); ++i) keep_registration[i] &= keep[i];
+      }
     }
     if (cfg.map.enabled) {
       sweep_copy = sweep;
@@ -117,7 +127,7 @@ struct LioTrack::Impl {
       have_sweep = true;
     }
     timing.corridor += w.elapsed();
-    return keep;
+    return keep_registration.empty() ? keep : keep_registration;
   }
 
   // The window hook: association at the registered pose, then the object states and factors.
@@ -275,13 +285,13 @@ struct LioTrack::Impl {
     // that the segments across the edges stay as they are): the copy, and filter_map's work,
     // do not grow with the age of a long track. The stretch's ends are at least
     // max_extrapolation + 1 s from the points tested, so its extrapolated ends do not reach them.
-    std::vector<ObjectCorridor> dynamic;
-    for (const auto& [id, c] : corridors) {
-      if (!corridor.dynamic(c.moving_updates) || c.points.empty()) continue;
-      if (c.points.back().t < t_lo || c.points.front().t > t_hi) continue;
+    // The tracklets are stitched first (stitch_corridors, causal: only what is known now), on
+    // their last kStitchHistory s, so that an object seen only now and then counts as moving.
+    constexpr double kStitchHistory = 10.0;  // s
+    const auto cut = [](const ObjectCorridor& c, double lo_t, double hi_t) {
       const auto by_t = [](const CorridorPoint& p, double t) { return p.t < t; };
-      auto lo = std::lower_bound(c.points.begin(), c.points.end(), t_lo, by_t);
-      auto hi = std::lower_bound(lo, c.points.end(), t_hi, by_t);
+      auto lo = std::lower_bound(c.points.begin(), c.points.end(), lo_t, by_t);
+      auto hi = std::lower_bound(lo, c.points.end(), hi_t, by_t);
       if (lo != c.points.begin()) --lo;
       if (hi != c.points.end()) ++hi;
       ObjectCorridor part;
@@ -289,7 +299,21 @@ struct LioTrack::Impl {
       part.cls = c.cls;
       part.moving_updates = c.moving_updates;
       part.points.assign(lo, hi);
-      dynamic.push_back(std::move(part));
+      return part;
+    };
+    const bool stitch = cfg.corridor.stitch_gate > 0.0;
+    const double t_from = stitch ? t_lo - kStitchHistory : t_lo;
+    std::vector<ObjectCorridor> parts;
+    for (const auto& [id, c] : corridors) {
+      if (c.points.empty() || (!stitch && !corridor.dynamic(c.moving_updates))) continue;
+      if (c.points.back().t < t_from || c.points.front().t > t_hi) continue;
+      parts.push_back(cut(c, t_from, t_hi));
+    }
+    std::vector<ObjectCorridor> dynamic;
+    for (const ObjectCorridor& c : stitch ? stitch_corridors(parts, cfg.corridor) : parts) {
+      if (!corridor.dynamic(c.moving_updates) || c.points.empty()) continue;
+      if (c.points.back().t < t_lo) continue;
+      dynamic.push_back(stitch ? cut(c, t_lo, t_hi) : c);
     }
     while (due()) {
       const MapRange r = pending.front();
@@ -312,7 +336,7 @@ struct LioTrack::Impl {
     r.removed_online = map.removed_online();
     r.removed_offline.clear();
     if (cfg.corridor.offline && tracking_on()) {
-      r.removed_offline = corridor.filter_map(map.cloud().points, map.times(), r.corridors);
+      r.removed_offline = corridor.filter_map(map.cloud().points, map.times(), stitch_corridors(r.corridors, cfg.corridor));
     }
     std::vector<std::size_t> kept;
     std::vector<std::size_t> removed;

@@ -1,5 +1,7 @@
 #include "liotrack/pipeline/object_factors.hpp"
 
+#include <Eigen/Cholesky>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -95,6 +97,37 @@ bool ObjectVelocityPrior::evaluate(const double* const* blocks, double* residual
   map_as<Vec6>(residuals) = w_.asDiagonal() * (xi - xi0_);
   if (jacobians && jacobians[0]) map_as<RowMat6>(jacobians[0]) = Mat6(w_.asDiagonal());
   return true;
+}
+
+ObjectStatePrior::ObjectStatePrior(const SE3& T0, const Vec6& xi0, const Eigen::Matrix<double, 12, 12>& P)
+    : T0_(T0), xi0_(xi0) {
+  if (!xi0.allFinite() || !T0.translation().allFinite() || !P.allFinite()) {
+    throw std::invalid_argument("ObjectStatePrior: a non-finite state or covariance");
+  }
+  if (!P.isApprox(P.transpose(), 1e-9)) throw std::invalid_argument("ObjectStatePrior: P is not symmetric");
+  const Eigen::LLT<Eigen::Matrix<double, 12, 12>> llt(P);
+  if (llt.info() != Eigen::Success) throw std::invalid_argument("ObjectStatePrior: P is not positive definite");
+  W_ = llt.matrixL().solve(Eigen::Matrix<double, 12, 12>::Identity());
+  if (!W_.allFinite()) throw std::invalid_argument("ObjectStatePrior: P is singular");
+}
+
+bool ObjectStatePrior::evaluate(const double* const* blocks, double* residuals, double* const* jacobians) const {
+  const SE3 T = read_pose(blocks[0]);
+  const Vec6 xi = Eigen::Map<const Vec6>(blocks[1]);
+  const Vec3 dtheta = (T0_.so3().inverse() * T.so3()).log();
+  Eigen::Matrix<double, 12, 1> e;
+  e << T.translation() - T0_.translation(), dtheta, xi - xi0_;
+  map_as<Eigen::Matrix<double, 12, 1>>(residuals) = W_ * e;
+  if (!jacobians) return e.allFinite();
+  using RowMat12x6 = Eigen::Matrix<double, 12, 6, Eigen::RowMajor>;
+  if (jacobians[0]) {
+    RowMat12x6 J;
+    J.leftCols<3>() = W_.middleCols<3>(0);
+    J.rightCols<3>() = W_.middleCols<3>(3) * SO3::right_jacobian_inverse(dtheta);
+    map_as<RowMat12x6>(jacobians[0]) = J;
+  }
+  if (jacobians[1]) map_as<RowMat12x6>(jacobians[1]) = W_.rightCols<6>();
+  return e.allFinite();
 }
 
 }  // namespace liotrack

@@ -42,13 +42,22 @@ namespace {
 std::string pose_name(int id, std::size_t k) { return "obj" + std::to_string(id) + "/pose@" + std::to_string(k); }
 std::string vel_name(int id, std::size_t k) { return "obj" + std::to_string(id) + "/vel@" + std::to_string(k); }
 
-// R <- R Rz(pi) with the body velocity re-expressed (x and y axes reversed): the same motion.
-void turn_state(ObjectState& s) {
+}  // namespace
+
+void turn_heading(ObjectState& s) {
   s.T_world_obj = s.T_world_obj * SE3(SO3::rot_z(std::numbers::pi), Vec3::Zero());
   const Vec6 flip = (Vec6() << -1, -1, 1, -1, -1, 1).finished();
   s.xi = s.xi.cwiseProduct(flip);
   s.xi_eskf = s.xi_eskf.cwiseProduct(flip);
+  // The ESKF posterior turned alike: dp (world) stays, dtheta (body) and dxi change sign in x, y.
+  s.T_world_obj_eskf = s.T_world_obj_eskf * SE3(SO3::rot_z(std::numbers::pi), Vec3::Zero());
+  Mat12 J = Mat12::Identity();
+  J.block<6, 6>(6, 6) = flip.asDiagonal();
+  J.block<3, 3>(3, 3) = flip.head<3>().asDiagonal();
+  s.P_eskf = J * s.P_eskf * J.transpose();
 }
+
+namespace {
 
 const Track* find_track(const std::vector<Track>& tracks, int id) {
   for (const Track& t : tracks) {
@@ -76,6 +85,24 @@ std::shared_ptr<const Factor> ObjectWindow::detection_factor(const ObjectState& 
   const SE3 T_bl = tight ? T_body_lidar : SE3();
   if (s.fast) return std::make_shared<FastDetectionFactor>(s.detection, T_bl, JointConfig::as_vec6(config_.sigma_fast), fixed);
   return std::make_shared<SlowDetectionFactor>(s.detection, s.size, T_bl, ndd_, config_.ndd_weight, fixed);
+}
+
+// r_E at the ESKF's posterior, or null (eskf_prior off, or no usable covariance). In the
+// External velocity mode the ESKF holds no velocity covariance: r_P's sigmas stand in for it.
+std::shared_ptr<const Factor> ObjectWindow::state_prior(const ObjectState& s) const {
+  if (!config_.eskf_prior) return nullptr;
+  Mat12 P = s.P_eskf;
+  if (!(P.block<6, 6>(6, 6).diagonal().minCoeff() > 0.0)) {
+    P.block<6, 6>(0, 6).setZero();
+    P.block<6, 6>(6, 0).setZero();
+    P.block<6, 6>(6, 6) = JointConfig::as_vec6(config_.sigma_velocity_prior).cwiseAbs2().asDiagonal();
+  }
+  P = 0.5 * (P + P.transpose());
+  try {
+    return std::make_shared<ObjectStatePrior>(s.T_world_obj_eskf, s.xi_eskf, P);
+  } catch (const std::invalid_argument&) {
+    return nullptr;  // not positive definite: r_P and the detection instead
+  }
 }
 
 // The hierarchical criterion (joint_config.hpp): Q1 confirmed with enough hits, Q2 the detection
@@ -144,11 +171,13 @@ std::vector<int> ObjectWindow::add_sweep(Smoother& smoother, std::size_t k, doub
     s.T_world_lidar = T_wl_k;
     s.T_world_obj = track->pose();
     s.xi_eskf = track->eskf()->velocity();
+    s.T_world_obj_eskf = track->eskf()->pose();
+    s.P_eskf = track->eskf()->covariance();
     s.xi = o.states.empty() ? s.xi_eskf : o.states.back().xi;
     if (!o.states.empty() &&
         std::abs(angle_diff(heading(s.T_world_obj.so3()), heading(o.states.back().T_world_obj.so3()))) >
             0.5 * std::numbers::pi) {
-      for (ObjectState& old : o.states) turn_state(old);  // the tracker turned the track's heading
+      for (ObjectState& old : o.states) turn_heading(old);  // the tracker turned the track's heading
       s.xi = o.states.back().xi;
     }
     if (coupling_test(o, *track, s)) candidates.emplace_back(s.detection.center.norm(), id);
@@ -175,6 +204,12 @@ std::vector<int> ObjectWindow::add_sweep(Smoother& smoother, std::size_t k, doub
       const std::string v = vel_name(id, s.frame);
       smoother.add_pose_block(p, s.T_world_obj);
       smoother.add_vector_block(v, s.xi);
+      if (j == 0) {
+        if (const auto prior = state_prior(s)) {
+          smoother.add_factor(prior, {p, v});  // the detections up to this one, as the ESKF saw them
+          continue;
+        }
+      }
       const std::string ego = LioOdometry::state_block(s.frame, "pose");
       const bool coupled = o.tight && smoother.has_block(ego);
       if (coupled) {

@@ -274,5 +274,77 @@ TEST(CorridorConfig, RejectsBadValues) {
   EXPECT_NO_THROW(c.validate());
 }
 
+// Tracklet stitching (offline) on hand-made corridors.
+ObjectCorridor tracklet(int id, std::vector<std::pair<double, double>> t_x, int moving = 0,
+                        ObjectClass cls = ObjectClass::Car, double y = 0.0) {
+  ObjectCorridor c;
+  c.id = id;
+  c.cls = cls;
+  c.moving_updates = moving;
+  for (const auto& [t, x] : t_x) {
+    const SE3 T(SO3(), Vec3(x, y, 0.75));
+    c.points.push_back({T, Box3::from_pose(T, kSize), t, false});
+  }
+  return c;
+}
+
+TEST(StitchCorridors, JoinsTheTrackletsOfAnIntermittentlySeenMovingObject) {
+  CorridorConfig cfg;  // stitch_gate 2 m, stitch_displacement 3 m, max_gap 1 s, k 3, moving 0.5 m/s
+  // A truck at 2 m/s seen now and then: three tracklets, none with moving updates. The second
+  // starts 0.5 s after the first ends, 1.0 m further on: the first's end segment (2 m/s)
+  // predicts exactly that. The third starts 0.3 s after the second's single point, which
+  // predicts no motion: 0.6 m off, within the gate.
+  const std::vector<ObjectCorridor> in = {tracklet(1, {{0.0, 0.0}, {0.1, 0.2}}),
+                                          tracklet(2, {{0.6, 1.2}}),
+                                          tracklet(3, {{0.9, 1.8}, {1.0, 2.0}, {1.8, 3.6}}, 1)};
+  const auto out = stitch_corridors(in, cfg);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].id, 1);
+  ASSERT_EQ(out[0].points.size(), 6u);
+  for (std::size_t i = 1; i < out[0].points.size(); ++i) EXPECT_LT(out[0].points[i - 1].t, out[0].points[i].t);
+  // 3.6 m travelled in 1.8 s (2 m/s > 0.5 m/s, 3.6 m >= 3 m): dynamic, k + 1 = 4 updates.
+  EXPECT_EQ(out[0].moving_updates, 4);
+  // The same chain with a 4 m travel threshold keeps the summed count (1): not dynamic.
+  cfg.stitch_displacement = 4.0;
+  EXPECT_EQ(stitch_corridors(in, cfg)[0].moving_updates, 1);
+  // Off: the input as it is.
+  cfg.stitch_gate = 0.0;
+  EXPECT_EQ(stitch_corridors(in, cfg).size(), 3u);
+}
+
+TEST(StitchCorridors, KeepsApartWhatCannotBeOneObject) {
+  const CorridorConfig cfg;
+  // A parked car's tracklets join, but it does not become dynamic (0.1 m of jitter).
+  auto out = stitch_corridors(std::vector<ObjectCorridor>{tracklet(1, {{0.0, 5.0}}), tracklet(2, {{0.5, 5.1}}),
+                                                          tracklet(3, {{1.2, 5.0}})},
+                              cfg);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].moving_updates, 0);
+  // Too late (1.1 s > max_gap), too far (2.5 m > gate), another class, overlapping in time.
+  for (const auto& second : {tracklet(2, {{1.2, 0.2}}), tracklet(2, {{0.2, 2.5}}),
+                             tracklet(2, {{0.2, 0.0}}, 0, ObjectClass::Pedestrian), tracklet(2, {{0.05, 0.0}, {0.3, 0.1}})}) {
+    out = stitch_corridors(std::vector<ObjectCorridor>{tracklet(1, {{0.0, 0.0}, {0.1, 0.0}}), second}, cfg);
+    EXPECT_EQ(out.size(), 2u) << second.points.front().t << " " << second.points.front().T_world_obj.translation().x();
+  }
+  // Two candidates after one tracklet: the nearer one to the prediction joins; the other stays
+  // alone (a corridor has at most one successor).
+  out = stitch_corridors(std::vector<ObjectCorridor>{tracklet(1, {{0.0, 0.0}}), tracklet(2, {{0.3, 1.5}}, 0, ObjectClass::Car, 0.0),
+                                                     tracklet(3, {{0.3, 0.3}}, 0, ObjectClass::Car, 0.2)},
+                         cfg);
+  ASSERT_EQ(out.size(), 2u);
+  for (const ObjectCorridor& c : out) {
+    if (c.id == 1) {
+      ASSERT_EQ(c.points.size(), 2u);
+      EXPECT_NEAR(c.points[1].T_world_obj.translation().x(), 0.3, 1e-12);
+    } else {
+      EXPECT_EQ(c.id, 2);
+    }
+  }
+  // A bad config is a ConfigError.
+  CorridorConfig bad;
+  bad.stitch_gate = -1.0;
+  EXPECT_THROW(stitch_corridors(std::vector<ObjectCorridor>{}, bad), ConfigError);
+}
+
 }  // namespace
 }  // namespace liotrack

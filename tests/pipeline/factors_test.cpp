@@ -2,6 +2,7 @@
 // the odometry), |r_S|^2 == NDD, flip invariance, and hand-computed residuals.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -70,6 +71,59 @@ TEST(ObjectVelocityFactor, JacobiansAndValues) {
   const ObjectVelocityPrior p(a, Vec6::Constant(4.0));
   EXPECT_LT(max_jacobian_error(p, {vector_block(b)}), 1e-8);
   EXPECT_NEAR(testing::factor_residual(p, {vector_block(b)}).norm(), (b - a).norm() / 4.0, 1e-12);
+}
+
+TEST(ObjectStatePrior, JacobiansMatchNumeric) {
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  for (int trial = 0; trial < 20; ++trial) {
+    const SE3 T0 = random_pose(10.0, 1.0);
+    const Vec6 xi0 = random_vec6(2.0);
+    Mat12 A;
+    for (int c = 0; c < 12; ++c) A.col(c).head<6>() = random_vec6(0.3), A.col(c).tail<6>() = random_vec6(0.3);
+    const Mat12 P = A * A.transpose() + 0.01 * Mat12::Identity();  // full, correlated
+    const ObjectStatePrior f(T0, xi0, P);
+    const SE3 T = T0 * random_pose(0.5, 0.3);
+    EXPECT_LT(max_jacobian_error(f, {pose_block(T), vector_block(xi0 + random_vec6(0.5))}), 1e-6) << trial;
+  }
+}
+
+TEST(ObjectStatePrior, WhitensByTheCovariance) {
+  using Mat12 = Eigen::Matrix<double, 12, 12>;
+  const SE3 T0(SO3::rot_z(0.3), Vec3(1.0, 2.0, 0.5));
+  const Vec6 xi0 = (Vec6() << 5.0, 0.1, 0.0, 0.0, 0.0, 0.2).finished();
+  // Diagonal P: each residual is the error over its sigma.
+  Eigen::Matrix<double, 12, 1> sigma;
+  sigma << 0.1, 0.2, 0.05, 0.01, 0.01, 0.02, 1.0, 0.5, 0.1, 0.01, 0.01, 0.05;
+  const Mat12 P = sigma.cwiseAbs2().asDiagonal();
+  const ObjectStatePrior f(T0, xi0, P);
+  // 0.3 m along world x, 0.04 rad about the body z, +2 m/s forward.
+  const SE3 T(SO3::rot_z(0.3) * SO3::rot_z(0.04), Vec3(1.3, 2.0, 0.5));
+  Vec6 xi = xi0;
+  xi[0] += 2.0;
+  const Eigen::VectorXd r = testing::factor_residual(f, {pose_block(T), vector_block(xi)});
+  Eigen::Matrix<double, 12, 1> want = Eigen::Matrix<double, 12, 1>::Zero();
+  want[0] = 0.3 / 0.1;
+  want[5] = 0.04 / 0.02;
+  want[6] = 2.0 / 1.0;
+  EXPECT_LT((r - want).norm(), 1e-9) << r.transpose();
+  // A correlated P: |r|^2 is the Mahalanobis distance e^T P^-1 e.
+  Mat12 Pc = P;
+  Pc(0, 6) = Pc(6, 0) = 0.05;  // position x and forward speed correlated (rho 0.5)
+  const ObjectStatePrior fc(T0, xi0, Pc);
+  Eigen::Matrix<double, 12, 1> e = Eigen::Matrix<double, 12, 1>::Zero();
+  e[0] = 0.3;
+  e[5] = 0.04;
+  e[6] = 2.0;
+  const double want_sq = e.dot(Pc.inverse() * e);
+  EXPECT_NEAR(testing::factor_residual(fc, {pose_block(T), vector_block(xi)}).squaredNorm(), want_sq, 1e-9 * want_sq);
+  // Bad covariances are refused.
+  EXPECT_THROW(ObjectStatePrior(T0, xi0, Mat12::Zero()), std::invalid_argument);
+  Mat12 bad = P;
+  bad(2, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ObjectStatePrior(T0, xi0, bad), std::invalid_argument);
+  bad = P;
+  bad(0, 1) = 0.01;
+  EXPECT_THROW(ObjectStatePrior(T0, xi0, bad), std::invalid_argument);  // not symmetric
 }
 
 TEST(FastDetectionFactor, JacobiansMatchNumeric) {

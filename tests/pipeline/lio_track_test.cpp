@@ -37,13 +37,15 @@ struct PipelineRun {
   double ape = 0.0;  // m, translation RMSE, SE(3)-aligned
 };
 
-PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency, bool online = true) {
+PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency, bool online = true,
+                     double stitch_gate = CorridorConfig{}.stitch_gate) {
   const SimDataset& data = intersection();
   LioTrackConfig cfg;
   cfg.odometry = odometry_preset("default");
   cfg.joint.coupling = mode;
   cfg.corridor.map_latency = map_latency;
   cfg.corridor.online = online;
+  cfg.corridor.stitch_gate = stitch_gate;
   PipelineRun r;
   r.result = run_lio_track(data, cfg);
   Trajectory gt;
@@ -80,18 +82,24 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndTheFilterFreesTheEgo) {
   int coupled = 0;
   for (const int c : r.num_coupled) coupled += c;
   EXPECT_GT(coupled, 0);  // the rule admitted objects
-  // Limits: the measured values (2026-12-15, the queue scene; offline PR 0.9802, RR 0.8422;
-  // online with the 1 s map latency PR 0.9792, RR 0.8242; online at capture only PR 0.9847, RR
-  // 0.6537; APE plain 0.0798 m, none 0.0220 m, full 0.0428 m) less a margin of 0.005 on PR,
-  // 0.03 on RR. RR is low on these 6 s: the two vehicles behind the ego start at 5.5 and 7 s,
-  // so their points are dynamic by label but the pipeline cannot see them move (the 300-sweep
-  // figures are in docs/benchmarks.md).
-  EXPECT_GE(off.preservation_rate, 0.975);
-  EXPECT_GE(off.rejection_rate, 0.812);
-  EXPECT_GE(on.preservation_rate, 0.974);
-  EXPECT_GE(on.rejection_rate, 0.794);
-  EXPECT_GE(cap.preservation_rate, 0.979);
-  EXPECT_GE(cap.rejection_rate, 0.623);
+  // Limits: the measured values (2026-12-15, the queue scene, with the ESKF prior on the oldest
+  // object state, registration without any tracked box and tracklet stitching; offline PR
+  // 0.9779, RR 0.9496; online with the 1 s map latency PR 0.9802, RR 0.8795; online at capture
+  // only PR 0.9875, RR 0.5981; APE plain 0.0798 m, none 0.0378 m, full 0.0253 m) less a margin
+  // of 0.005 on PR, 0.03 on RR. RR is lower online on these 6 s: the two vehicles behind the ego
+  // start at 5.5 and 7 s, so their points are dynamic by label but the pipeline sees them move
+  // only at the end (the 300-sweep figures are in docs/benchmarks.md).
+  EXPECT_GE(off.preservation_rate, 0.972);
+  EXPECT_GE(off.rejection_rate, 0.919);
+  EXPECT_GE(on.preservation_rate, 0.975);
+  EXPECT_GE(on.rejection_rate, 0.849);
+  EXPECT_GE(cap.preservation_rate, 0.982);
+  EXPECT_GE(cap.rejection_rate, 0.568);
+  // Tracklet stitching: the queue vehicles seen only now and then. Without it offline RR was
+  // 0.8488 and online 0.8058 (measured, same run otherwise).
+  const PipelineRun unstitched = run_mode(CouplingMode::Full, CorridorConfig{}.map_latency, true, 0.0);
+  EXPECT_GT(off.rejection_rate, map_cleaning(unstitched.result, CleaningMode::Offline).rejection_rate + 0.05);
+  EXPECT_GT(on.rejection_rate, map_cleaning(unstitched.result, CleaningMode::Online).rejection_rate + 0.03);
   // The latency check removes the first k updates of the tracks that turned dynamic; offline
   // also removes stops before a track was known to move and the track starts.
   EXPECT_GT(on.rejection_rate, cap.rejection_rate + 0.12);
@@ -100,12 +108,12 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndTheFilterFreesTheEgo) {
   EXPECT_EQ(at_capture.ape, full.ape);
   // The vehicles creeping off around the waiting ego drag plain LIO; with their points removed
   // before registration (the online corridor filter) the ego error falls by more than half
-  // (measured 72 %). The tight coupling on top is not asserted: here it is 21 mm worse than
-  // the filter alone (0.0428 against 0.0220 m), and on this scene its effect changes sign with
-  // single corridor or joint keys (an open point, docs/lio_track.md); the absolute bound
-  // catches a broken joint graph.
+  // (measured 53 %; 72 % while registration still used the standing tracked vehicles), and
+  // full LIO-Track by 68 %. The tight coupling is not asserted against the filter alone: here
+  // it is 12 mm better (0.0253 against 0.0378 m), on the 300-sweep scene its effect depends on
+  // the seed (docs/lio_track.md).
   EXPECT_LT(none.ape, 0.5 * plain.ape);
-  EXPECT_LT(full.ape, 0.06);
+  EXPECT_LT(full.ape, 0.5 * plain.ape);
 }
 
 TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {

@@ -45,6 +45,19 @@ struct CorridorConfig {
   /// capture, against the corridors known by then (the tracks that turned dynamic in the
   /// meantime; 0 = at capture only). The registration input is filtered at capture either way.
   double map_latency = 1.0;
+  /// online: registration also leaves out the points in the boxes of every track updated within
+  /// max_coast, moving or not (the map still loses only the dynamic ones). A vehicle that is
+  /// about to move, or moves before its track has k updates in motion, cannot drag the ego;
+  /// standing objects constrain the ego through their detection factors instead.
+  bool registration_all_tracks = true;
+  /// m, offline and in the online map's latency check: corridors that follow one another (the
+  /// later starts within max_gap after the earlier ends, of the same class, within this
+  /// distance of where the earlier one was heading) are joined into one (0 = off); see
+  /// stitch_corridors(). The registration input is not affected.
+  double stitch_gate = 2.0;
+  /// m: a joined corridor whose first and last centres are this far apart, at a mean
+  /// speed above moving_speed, is dynamic even if its tracks never were.
+  double stitch_displacement = 3.0;
 
   template <class V>
   void fields(V& v) {
@@ -60,6 +73,9 @@ struct CorridorConfig {
     v("max_extrapolation", max_extrapolation, "s, offline: reach beyond the corridor's ends");
     v("max_gap", max_gap, "s, offline: longest gap bridged by interpolation");
     v("map_latency", map_latency, "s, online: delay of the map's second corridor check (0 = none)");
+    v("registration_all_tracks", registration_all_tracks, "online: registration leaves out every tracked box, moving or not");
+    v("stitch_gate", stitch_gate, "m, map: distance within which consecutive corridors are joined (0 = off)");
+    v("stitch_displacement", stitch_displacement, "m, map: net travel that makes a joined corridor dynamic");
   }
   void validate() const;
 };
@@ -81,6 +97,20 @@ struct ObjectCorridor {
   std::vector<CorridorPoint> points;
   int moving_updates = 0;
 };
+
+/// Tracklet stitching (for the map: offline, and the online latency check on the corridors
+/// known at the time). A track that is detected only now and then dies as a tentative
+/// track at its first miss and is born again under a new id, so none of its short corridors
+/// ever counts as moving. A corridor P may precede a corridor C when P ends before C begins, at
+/// most max_gap earlier, both of the same class, and P's end (moved on at the velocity of its
+/// last segment; standing for a single point) lies within stitch_gate of C's first centre in
+/// the ground plane. Such pairs are joined nearest first, each corridor with at most one
+/// predecessor and one successor. A joined corridor carries the id of its first part, every
+/// point in time order and the sum of the moving updates; when its first and last centres lie at least stitch_displacement apart and its
+/// mean speed between them exceeds moving_speed, it gets at least k_steps + 1 (dynamic).
+/// Corridors without a partner are returned as they are. stitch_gate 0 returns the input.
+[[nodiscard]] std::vector<ObjectCorridor> stitch_corridors(std::span<const ObjectCorridor> corridors,
+                                                           const CorridorConfig& config);
 
 class CorridorFilter {
  public:

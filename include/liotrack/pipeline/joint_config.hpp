@@ -48,6 +48,7 @@ struct JointConfig {
   int max_tight_objects = 8;           ///< tightly coupled objects per sweep, nearest first
   bool velocity_feedback = true;       ///< optimised velocity -> ESKF after each solve (the paper's form)
   bool report_optimized = true;        ///< reported tracks carry the optimised pose (else the ESKF's)
+  bool eskf_prior = true;              ///< the oldest state's prior is the ESKF posterior (r_E; else r_P and its detection)
 
   template <class V>
   void fields(V& v) {
@@ -67,6 +68,7 @@ struct JointConfig {
     v("max_tight_objects", max_tight_objects, "tightly coupled objects per sweep");
     v("velocity_feedback", velocity_feedback, "feed the optimised velocity to the ESKF");
     v("report_optimized", report_optimized, "report the optimised object poses");
+    v("eskf_prior", eskf_prior, "prior of the oldest object state: the ESKF posterior (else a velocity prior)");
   }
   /// Throws ConfigError naming the field.
   void validate() const;

@@ -12,9 +12,11 @@
 // fixed at its latest estimate. Because the object factors never stay in the smoother between
 // sweeps, the odometry's marginalisation never folds them into its prior: an object state
 // that leaves the object window is dropped with its factors (the ego prior holds no object
-// information, so nothing is counted twice). Objects whose track is deleted are forgotten; a
-// track seen again after misses keeps its id and continues its chain (the motion factor spans
-// the gap).
+// information, so nothing is counted twice). What the dropped detections knew is kept by the
+// prior on the oldest state (JointConfig::eskf_prior): the ESKF's posterior at that sweep,
+// which summarises every detection up to it, replaces that state's own detection factor.
+// Objects whose track is deleted are forgotten; a track seen again after misses keeps its id
+// and continues its chain (the motion factor spans the gap).
 
 #include <cstdint>
 #include <deque>
@@ -39,7 +41,14 @@ struct ObjectState {
   SE3 T_world_obj;               ///< estimate
   Vec6 xi = Vec6::Zero();        ///< estimate, [R^T v; omega]
   Vec6 xi_eskf = Vec6::Zero();   ///< the ESKF's velocity at that sweep
+  SE3 T_world_obj_eskf;          ///< the ESKF's posterior pose at that sweep
+  Mat12 P_eskf = Mat12::Zero();  ///< its covariance, [dp; dtheta; dxi] (object_eskf.hpp)
 };
+
+/// R <- R Rz(pi) with the same motion: the estimate, the ESKF's pose and both velocities turned,
+/// and P_eskf re-expressed (dtheta and dxi change sign in x and y; dp, in the world, stays).
+/// For when the tracker turns a track's heading by pi.
+void turn_heading(ObjectState& s);
 
 struct WindowObject {
   int id = -1;
@@ -74,6 +83,7 @@ class ObjectWindow {
   [[nodiscard]] SE3 body_lidar(const Smoother& smoother, std::size_t k) const;
 
  private:
+  [[nodiscard]] std::shared_ptr<const Factor> state_prior(const ObjectState& s) const;
   [[nodiscard]] std::shared_ptr<const Factor> detection_factor(const ObjectState& s, bool tight,
                                                                const SE3& T_body_lidar) const;
   [[nodiscard]] bool coupling_test(const WindowObject& o, const Track& track, const ObjectState& next) const;
