@@ -190,15 +190,18 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
                   hist[3], hist[4]);
     }
     if (r.map.has_semantic()) {
-      // Static points removed (offline): by semantic class, the preservation rate's losses.
-      std::map<int, std::array<std::size_t, 2>> lost;  // semantic -> static points, removed
+      // Static points removed (online, offline): by semantic class, the preservation rate's losses.
+      std::map<int, std::array<std::size_t, 3>> lost;  // semantic -> static points, removed online, offline
       for (std::size_t i = 0; i < r.map.size(); ++i) {
         if (r.map.label[i] != kStaticLabel) continue;
         auto& c = lost[static_cast<int>(r.map.semantic[i])];
         ++c[0];
-        c[1] += r.removed_offline[i];
+        c[1] += r.removed_online[i];
+        c[2] += r.removed_offline[i];
       }
-      for (const auto& [sem, c] : lost) std::printf("static semantic %d: %zu points, removed offline %zu\n", sem, c[0], c[1]);
+      for (const auto& [sem, c] : lost) {
+        std::printf("static semantic %d: %zu points, removed online %zu, offline %zu\n", sem, c[0], c[1], c[2]);
+      }
     }
     for (const auto& [label, c] : per) {
       const int id = kitti ? label - 1 : label;  // label_moving_objects: id + 1; simulator: the id
