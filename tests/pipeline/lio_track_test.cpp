@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <utility>
 
 #include "liotrack/core/errors.hpp"
 #include "liotrack/eval/trajectory_metrics.hpp"
@@ -114,6 +115,32 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndTheFilterFreesTheEgo) {
   // the seed (docs/lio_track.md).
   EXPECT_LT(none.ape, 0.5 * plain.ape);
   EXPECT_LT(full.ape, 0.5 * plain.ape);
+}
+
+// corridor.registration_all_tracks: registration also leaves out the points in the boxes of
+// the standing tracks (the queue, waiting), the map does not. Over the first 10 sweeps
+// (measured 2026-12-15): 716705 points left out of registration with the rule, 301392 without
+// (crossing traffic, dynamic after k + 1 moving updates); the map, voxelised and flagged at
+// capture only, lost 123 and 159 points (the ego poses differ a little between the two runs).
+TEST(LioTrack, RegistrationLeavesOutTrackedBoxesTheMapKeepsThem) {
+  const auto first_sweeps = [](bool all) {
+    LioTrackConfig cfg;
+    cfg.odometry = odometry_preset("default");
+    cfg.corridor.map_latency = 0.0;  // the map's flags at capture only
+    cfg.corridor.registration_all_tracks = all;
+    LioTrack lt(cfg, intersection().calibration());
+    std::size_t registration_removed = 0;
+    for (std::size_t i = 0; i < 10; ++i) registration_removed += lt.process(intersection().frame(i)).num_removed_online;
+    std::size_t map_removed = 0;
+    for (const std::uint8_t r : lt.map().removed_online()) map_removed += r;
+    return std::pair{registration_removed, map_removed};
+  };
+  const auto [on_reg, on_map] = first_sweeps(true);
+  const auto [off_reg, off_map] = first_sweeps(false);
+  std::printf("first 10 sweeps: left out of registration %zu (rule on) / %zu (off); removed from the map %zu / %zu\n",
+              on_reg, off_reg, on_map, off_map);
+  EXPECT_GT(on_reg, 2 * off_reg);
+  EXPECT_LE(on_map, off_map + 50);
 }
 
 TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {
