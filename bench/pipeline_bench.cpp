@@ -9,8 +9,9 @@
 //   build/bench/pipeline_bench --eval kitti [modes]
 //   build/bench/pipeline_bench --figure sim intersection frames out.png  (Fig. 4 style before/after)
 // Environment (parameter studies, sim): LIOTRACK_CORRIDOR_MARGIN, LIOTRACK_CORRIDOR_EXTRAPOLATION,
-// LIOTRACK_CORRIDOR_K, LIOTRACK_REPORT_ESKF, LIOTRACK_NO_FEEDBACK, LIOTRACK_NO_ESKF_PRIOR, LIOTRACK_REGISTRATION_ALL
-// (0/1: corridor.registration_all_tracks); LIOTRACK_DYNAMIC_SHARE prints
+// LIOTRACK_CORRIDOR_K, LIOTRACK_REPORT_ESKF, LIOTRACK_NO_FEEDBACK, and (sim and KITTI)
+// LIOTRACK_NO_ESKF_PRIOR, LIOTRACK_REGISTRATION_ALL (0/1: corridor.registration_all_tracks);
+// LIOTRACK_DYNAMIC_SHARE prints
 // the dynamic-point share of the sweeps; LIOTRACK_CLEANING_DETAIL the map points per label and
 // how far the missed ones lie outside the corridors.
 
