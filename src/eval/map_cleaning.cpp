@@ -25,9 +25,9 @@ void check_labels(std::span<const std::int32_t> labels, std::size_t n_kept) {
                                 std::to_string(n_kept) + " keep flags");
   }
   for (std::size_t i = 0; i < labels.size(); ++i) {
-    if (labels[i] < 0) {
-      throw std::invalid_argument("map cleaning: label of point " + std::to_string(i) +
-                                  " is negative (" + std::to_string(labels[i]) + ")");
+    if (labels[i] < kUnlabelled) {
+      throw std::invalid_argument("map cleaning: label of point " + std::to_string(i) + " is " +
+                                  std::to_string(labels[i]) + " (kUnlabelled -1 is the only negative label)");
     }
   }
 }
@@ -39,6 +39,7 @@ MapCleaningResult evaluate_map_cleaning(std::span<const std::int32_t> labels,
   check_labels(labels, kept.size());
   MapCleaningResult r;
   for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (labels[i] == kUnlabelled) continue;
     if (labels[i] == kStaticLabel) {
       ++r.static_total;
       if (kept[i]) ++r.static_kept;
@@ -66,6 +67,7 @@ MapCleaningResult evaluate_map_cleaning_voxels(const PointCloud& cloud, const st
   MapCleaningResult r;
   const double inv = 1.0 / voxel_size;
   for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.label[i] == kUnlabelled) continue;
     VoxelKey key;
     if (!try_voxel_key(cloud.points[i], inv, key)) {
       ++r.skipped_points;

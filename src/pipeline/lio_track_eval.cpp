@@ -28,6 +28,14 @@ class LabelledView final : public Dataset {
   [[nodiscard]] Frame frame(std::size_t i) const override {
     Frame f = base_.frame(i);
     f.cloud.label.assign(f.cloud.size(), kStaticLabel);
+    if (const auto& cam = base_.calibration().camera) {  // labels cover the camera image only
+      for (std::size_t j = 0; j < f.cloud.size(); ++j) {
+        const auto px = cam->project(cam->T_cam_lidar * f.cloud.points[j]);
+        if (!px || px->x() < 0.0 || px->y() < 0.0 || px->x() >= cam->width || px->y() >= cam->height) {
+          f.cloud.label[j] = kUnlabelled;
+        }
+      }
+    }
     for (const Object3D& o : f.objects_gt) {
       if (o.id < 0 || !moving_.count(o.id)) continue;
       for (std::size_t j = 0; j < f.cloud.size(); ++j) {
@@ -115,7 +123,7 @@ void write_map_cleaning_figure(const LioTrackResult& result, const std::filesyst
   for (std::size_t i = 0; i < result.map.size(); ++i) {
     const Vec3& p = result.map.points[i];
     if (!near(p)) continue;
-    (labels && result.map.label[i] != kStaticLabel ? dyn : stat).xy.push_back(p.head<2>());
+    (labels && result.map.label[i] > kStaticLabel ? dyn : stat).xy.push_back(p.head<2>());
   }
   report::LineSeries ego{{}, report::Color{0.1, 0.3, 0.9}, 1.5, false, "ego"};
   for (const StampedPose& s : result.trajectory) {

@@ -28,6 +28,24 @@ TEST(MapCleaning, NoDynamicPointsGivesNoRejectionRate) {
   EXPECT_TRUE(std::isnan(r.rejection_rate));
 }
 
+TEST(MapCleaning, UnlabelledPointsAreNotCounted) {
+  // PointRates' points plus three unlabelled ones (two removed): the same rates.
+  const std::vector<std::int32_t> labels = {0, 0, 0, 0, 0, 0, 3, 3, 7, 7, kUnlabelled, kUnlabelled, kUnlabelled};
+  const std::vector<bool> kept = {true, true, false, true, false, true, false, false, true, false, false, true, false};
+  const MapCleaningResult r = evaluate_map_cleaning(labels, kept);
+  EXPECT_EQ(r.static_total, 6u);
+  EXPECT_EQ(r.dynamic_total, 4u);
+  EXPECT_DOUBLE_EQ(r.preservation_rate, 4.0 / 6.0);
+  EXPECT_DOUBLE_EQ(r.rejection_rate, 0.75);
+  // Voxels: an unlabelled point in an otherwise empty voxel adds no voxel.
+  PointCloud c;
+  c.points = {Vec3(0.1, 0.1, 0.1), Vec3(5.1, 0.1, 0.1)};
+  c.label = {kStaticLabel, kUnlabelled};
+  const MapCleaningResult v = evaluate_map_cleaning_voxels(c, {true, false}, 1.0);
+  EXPECT_EQ(v.static_total, 1u);
+  EXPECT_DOUBLE_EQ(v.preservation_rate, 1.0);
+}
+
 TEST(MapCleaning, BadInput) {
   const std::vector<std::int32_t> labels = {0, -2};
   EXPECT_THROW((void)evaluate_map_cleaning(labels, {true, true}), std::invalid_argument);

@@ -66,6 +66,44 @@ TEST(LioTrackEval, MovingObjectsAndTheirPointLabels) {
   }
 }
 
+// With a camera, points outside its image are kUnlabelled: a camera looking along the LiDAR's
+// x axis (z forward), 100 x 100 px, focal 50 px, principal point (50, 50): +-45 deg.
+class CameraDataset final : public Dataset {
+ public:
+  CameraDataset() {
+    info_.name = "camera";
+    info_.num_frames = 1;
+    Camera cam;
+    cam.P << 50, 0, 50, 0, 0, 50, 50, 0, 0, 0, 1, 0;
+    cam.T_cam_lidar = SE3(SO3::from_matrix((Mat3() << 0, -1, 0, 0, 0, -1, 1, 0, 0).finished()), Vec3::Zero());
+    cam.width = 100;
+    cam.height = 100;
+    calib_.camera = cam;
+  }
+  [[nodiscard]] const DatasetInfo& info() const override { return info_; }
+  [[nodiscard]] const Calibration& calibration() const override { return calib_; }
+  [[nodiscard]] Frame frame(std::size_t i) const override {
+    Frame f;
+    f.index = i;
+    f.T_world_lidar_gt = SE3();
+    // Ahead (pixel (50, 50)), 30 deg left (u = 50 - 50 tan 30 = 21), 60 deg left (outside),
+    // behind, and 30 deg up (v = 50 - 50 tan 30 = 21, inside).
+    f.cloud.points = {Vec3(10, 0, 0), Vec3(10, 10 * std::tan(M_PI / 6), 0), Vec3(10, 10 * std::tan(M_PI / 3), 0),
+                      Vec3(-10, 0, 0), Vec3(10, 0, 10 * std::tan(M_PI / 6))};
+    return f;
+  }
+
+ private:
+  DatasetInfo info_;
+  Calibration calib_;
+};
+
+TEST(LioTrackEval, PointsOutsideTheCameraImageAreUnlabelled) {
+  const CameraDataset data;
+  const Frame f = label_moving_objects(data, 3.0, 0.2)->frame(0);
+  EXPECT_EQ(f.cloud.label, (std::vector<std::int32_t>{kStaticLabel, kStaticLabel, kUnlabelled, kUnlabelled, kStaticLabel}));
+}
+
 TEST(LioTrackEval, StaticObjectConsistencyByHand) {
   const HandDataset data;
   // Estimate = ground truth: the parked car stays put (the pedestrian is not a Car/Van, car 2

@@ -3,7 +3,8 @@
 //   preservation rate  PR = static points kept / static points
 //   rejection rate     RR = dynamic points removed / dynamic points
 // from per-point instance labels of the map before cleaning (kStaticLabel, or the id >= 1 of
-// the moving object the point belongs to) and the keep/remove decision of the cleaner.
+// the moving object the point belongs to; kUnlabelled points, outside the region the labels
+// cover, are not counted) and the keep/remove decision of the cleaner.
 // The voxel variant counts occupied voxels instead of points (docs/metrics.md), so that dense
 // regions near the sensor do not dominate.
 
@@ -30,7 +31,7 @@ struct MapCleaningResult {
 };
 
 /// Point-wise rates. `kept[i]` says whether point i survives cleaning. Throws
-/// std::invalid_argument when the lengths differ or a label is negative.
+/// std::invalid_argument when the lengths differ or a label is below kUnlabelled.
 [[nodiscard]] MapCleaningResult evaluate_map_cleaning(std::span<const std::int32_t> labels,
                                                       const std::vector<bool>& kept);
 

@@ -30,13 +30,16 @@ enum class Semantic : std::uint8_t {
 
 /// Instance label of a static point; dynamic objects have labels >= 1 (their object id).
 inline constexpr std::int32_t kStaticLabel = 0;
+/// A point outside the region the labels cover (KITTI: outside the camera image): not counted
+/// by the map-cleaning metrics.
+inline constexpr std::int32_t kUnlabelled = -1;
 
 struct PointCloud {
   std::vector<Vec3> points;              ///< m, in the frame of the cloud's owner
   std::vector<float> intensity;          ///< reflectance, [0, 1] for KITTI
   std::vector<float> time;               ///< s, capture time relative to the sweep's stamp
   std::vector<std::uint16_t> ring;       ///< laser (beam) index, 0 = lowest
-  std::vector<std::int32_t> label;       ///< instance: kStaticLabel or the object id
+  std::vector<std::int32_t> label;       ///< instance: kStaticLabel, kUnlabelled or the object id
   std::vector<Semantic> semantic;        ///< semantic class
 
   [[nodiscard]] std::size_t size() const { return points.size(); }

@@ -18,8 +18,10 @@ namespace liotrack {
 [[nodiscard]] std::set<int> moving_object_ids(const Dataset& dataset, double min_span);
 
 /// The data set with cloud.label filled: id + 1 for points inside (grown by `margin` m) the box
-/// of a moving object (moving_object_ids) in that frame, kStaticLabel otherwise. Frames are
-/// read from `dataset` on demand; it must outlive the returned view.
+/// of a moving object (moving_object_ids) in that frame, kStaticLabel otherwise; with a camera
+/// in the calibration, kUnlabelled for points outside its image (KITTI labels objects there
+/// only, so a mover elsewhere would count as static). Frames are read from `dataset` on
+/// demand; it must outlive the returned view.
 [[nodiscard]] std::shared_ptr<const Dataset> label_moving_objects(const Dataset& dataset, double min_span,
                                                                   double margin);
 
