@@ -10,7 +10,8 @@
 //   build/bench/pipeline_bench --figure sim intersection frames out.png  (Fig. 4 style before/after)
 // Environment (parameter studies, sim): LIOTRACK_CORRIDOR_MARGIN, LIOTRACK_CORRIDOR_EXTRAPOLATION,
 // LIOTRACK_CORRIDOR_K, LIOTRACK_REPORT_ESKF, LIOTRACK_NO_FEEDBACK, and (sim and KITTI)
-// LIOTRACK_NO_ESKF_PRIOR, LIOTRACK_REGISTRATION_ALL (0/1: corridor.registration_all_tracks);
+// LIOTRACK_NO_ESKF_PRIOR, LIOTRACK_REGISTRATION_ALL (0/1: corridor.registration_all_tracks),
+// LIOTRACK_NO_FREE_SPACE (free_space.enabled false), LIOTRACK_MAP_GROUND_MARGIN (m);
 // LIOTRACK_DYNAMIC_SHARE prints
 // the dynamic-point share of the sweeps; LIOTRACK_CLEANING_DETAIL the map points per label and
 // how far the missed ones lie outside the corridors.
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <string>
@@ -33,6 +35,7 @@
 #include "liotrack/eval/mot_metrics.hpp"
 #include "liotrack/eval/trajectory_metrics.hpp"
 #include "liotrack/io/kitti_dataset.hpp"
+#include "liotrack/mapping/free_space_filter.hpp"
 #include "liotrack/pipeline/lio_track.hpp"
 #include "liotrack/pipeline/lio_track_eval.hpp"
 #include "liotrack/sim/scenario_config.hpp"
@@ -145,9 +148,46 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
   }
   if (std::getenv("LIOTRACK_CLEANING_DETAIL") && r.map.has_label() && !r.removed_offline.empty()) {
     // Per labelled object: map points, removed online / offline, class and distance at first sight.
+    if (!r.removed_free_space.empty()) {
+      std::size_t fs_static = 0;
+      std::size_t fs_dynamic = 0;
+      std::size_t fs_unlabelled = 0;
+      for (std::size_t i = 0; i < r.map.size(); ++i) {
+        if (!r.removed_free_space[i]) continue;
+        if (r.map.label[i] == kUnlabelled) {
+          ++fs_unlabelled;
+          continue;
+        }
+        ++(r.map.label[i] == kStaticLabel ? fs_static : fs_dynamic);
+      }
+      std::printf("free space (offline, beyond the corridors): %zu dynamic, %zu static, %zu unlabelled points removed\n",
+                  fs_dynamic, fs_static, fs_unlabelled);
+      // The static ones by semantic class, range from the sensor at capture and height above the ground.
+      const GroundHeightGrid ground(r.map.points, cfg.free_space.ground_cell, cfg.free_space.ground_percentile);
+      std::size_t fov_in = 0;
+      std::map<int, std::array<std::size_t, 8>> by;  // semantic -> range < 10, 20, 40, >= 40 m; height < 0.5, 1, 2, >= 2 m
+      for (std::size_t i = 0; i < r.map.size(); ++i) {
+        if (!r.removed_free_space[i] || r.map.label[i] != kStaticLabel) continue;
+        auto& h = by[r.map.has_semantic() ? static_cast<int>(r.map.semantic[i]) : -1];
+        const auto T = r.trajectory.at(r.map_times[i]);
+        const double range = T ? (r.map.points[i] - T->translation()).norm() : -1.0;
+        const double z = r.map.points[i].z() - ground.height(r.map.points[i]);
+        ++h[range < 10 ? 0 : range < 20 ? 1 : range < 40 ? 2 : 3];
+        if (T) {  // within the camera's field of view (KITTI: labels only there)?
+          const Vec3 q = T->inverse() * r.map.points[i];
+          fov_in += std::abs(std::atan2(q.y(), q.x())) < 0.25 * std::numbers::pi && q.x() > 0.0;
+        }
+        ++h[z < 0.5 ? 4 : z < 1 ? 5 : z < 2 ? 6 : 7];
+      }
+      std::printf("  free space static: %zu within +-45 deg of the LiDAR's x axis\n", fov_in);
+      for (const auto& [sem, h] : by) {
+        std::printf("  free space static semantic %d: range <10 %zu, <20 %zu, <40 %zu, >=40 %zu; height <0.5 %zu, <1 %zu, <2 %zu, >=2 %zu\n",
+                    sem, h[0], h[1], h[2], h[3], h[4], h[5], h[6], h[7]);
+      }
+    }
     std::map<int, std::array<std::size_t, 3>> per;
     for (std::size_t i = 0; i < r.map.size(); ++i) {
-      if (r.map.label[i] == kStaticLabel) continue;
+      if (r.map.label[i] <= kStaticLabel) continue;
       auto& c = per[r.map.label[i]];
       ++c[0];
       c[1] += r.removed_online[i];
@@ -156,6 +196,7 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
     std::map<int, std::string> cls;
     std::map<int, std::pair<Vec3, double>> span;  // first world centre, largest distance from it
     std::map<int, double> nearest;                // closest approach to the sensor, m
+    std::map<int, double> moved_at;               // s, first time 1 m from the first centre
     for (std::size_t i = 0; i < gt_objects.size(); ++i) {
       const Frame f = data.frame(i);
       for (const auto& o : gt_objects[i]) {
@@ -166,13 +207,62 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
         it->second.second = std::max(it->second.second, (c - it->second.first).norm());
         auto n = nearest.try_emplace(o.id, 1e9).first;
         n->second = std::min(n->second, o.box.center.norm());
+        if (it->second.second >= 1.0) moved_at.try_emplace(o.id, f.stamp);
       }
+    }
+    // Online, what could be known: a point whose object had not moved 1 m from where it was
+    // first seen by the time the map's latency check saw the point (capture + map_latency) is a
+    // stop before motion; no causal filter can know it (simulator ids are the labels).
+    if (!kitti) {
+      std::size_t knowable = 0;
+      std::size_t knowable_removed = 0;
+      std::size_t before_motion = 0;
+      std::size_t before_motion_removed = 0;
+      const double latency = cfg.corridor.map_latency;
+      for (std::size_t i = 0; i < r.map.size(); ++i) {
+        if (r.map.label[i] <= kStaticLabel) continue;
+        const auto m = moved_at.find(r.map.label[i]);
+        const bool known = m != moved_at.end() && m->second <= r.map_times[i] + latency;
+        ++(known ? knowable : before_motion);
+        (known ? knowable_removed : before_motion_removed) += r.removed_online[i];
+      }
+      std::printf("online: %zu dynamic points after their object's first 1 m of motion (+ latency), %.4f removed; "
+                  "%zu before it, %.4f removed\n",
+                  knowable, knowable ? static_cast<double>(knowable_removed) / static_cast<double>(knowable) : 0.0,
+                  before_motion,
+                  before_motion ? static_cast<double>(before_motion_removed) / static_cast<double>(before_motion) : 0.0);
     }
     // Missed dynamic points (offline): how far outside the nearest dynamic corridor box at their time.
     {
       std::array<std::size_t, 5> hist{};  // excess < 0.25, < 0.5, < 1, < 3 m, no corridor at that time
+      std::array<std::size_t, 5> hist_standing{};  // the same against the standing (not dynamic) corridors
+      std::map<int, std::size_t> in_standing;      // label -> missed points within 0.5 m of a standing box
+      const std::vector<ObjectCorridor> stitched = stitch_corridors(r.corridors, cfg.corridor);
       for (std::size_t i = 0; i < r.map.size(); ++i) {
-        if (r.map.label[i] == kStaticLabel || r.removed_offline[i]) continue;
+        if (r.map.label[i] <= kStaticLabel || r.removed_offline[i]) continue;
+        const double t = r.map_times[i];
+        double best = 1e9;
+        double best_standing = 1e9;
+        for (const ObjectCorridor& c : stitched) {
+          const bool dyn = c.moving_updates > cfg.corridor.k_steps;
+          for (std::size_t j = 0; j + 1 < c.points.size(); ++j) {
+            if (c.points[j].t > t || c.points[j + 1].t < t) continue;
+            const double s = (t - c.points[j].t) / std::max(1e-9, c.points[j + 1].t - c.points[j].t);
+            const SE3 T = c.points[j].T_world_obj.interpolate_decoupled(c.points[j + 1].T_world_obj, s);
+            const Vec3 q = (T.inverse() * r.map.points[i]).cwiseAbs() - 0.5 * c.points[j].box.size;
+            (dyn ? best : best_standing) = std::min(dyn ? best : best_standing, q.cwiseMax(0.0).norm());
+          }
+        }
+        if (best >= 3.0) {
+          ++hist_standing[best_standing < 0.25 ? 0 : best_standing < 0.5 ? 1 : best_standing < 1.0 ? 2 : best_standing < 3.0 ? 3 : 4];
+          if (best_standing < 0.5) ++in_standing[r.map.label[i]];
+        }
+      }
+      std::printf("missed offline without a dynamic corridor, against standing ones: <0.25 %zu, <0.5 %zu, <1 %zu, <3 %zu, none %zu\n",
+                  hist_standing[0], hist_standing[1], hist_standing[2], hist_standing[3], hist_standing[4]);
+      for (const auto& [label, n] : in_standing) std::printf("  label %d: %zu missed points in a standing box\n", label, n);
+      for (std::size_t i = 0; i < r.map.size(); ++i) {
+        if (r.map.label[i] <= kStaticLabel || r.removed_offline[i]) continue;
         const double t = r.map_times[i];
         double best = 1e9;
         for (const ObjectCorridor& c : r.corridors) {
@@ -288,7 +378,7 @@ void print_dynamic_share(const Simulator& sim, std::size_t step) {
     const Frame f = sim.frame(i);
     std::size_t dyn = 0, close = 0, close_dyn = 0;
     for (std::size_t j = 0; j < f.cloud.size(); ++j) {
-      const bool d = f.cloud.label[j] != kStaticLabel;
+      const bool d = f.cloud.label[j] > kStaticLabel;
       dyn += d;
       if (f.cloud.points[j].head<2>().norm() < 30.0) {
         ++close;
@@ -325,6 +415,8 @@ int run_eval(int argc, char** argv) {
     if (std::getenv("LIOTRACK_NO_FEEDBACK")) base.joint.velocity_feedback = false;
     if (std::getenv("LIOTRACK_NO_ESKF_PRIOR")) base.joint.eskf_prior = false;
     if (const char* a = std::getenv("LIOTRACK_REGISTRATION_ALL")) base.corridor.registration_all_tracks = std::atoi(a) != 0;
+    if (std::getenv("LIOTRACK_NO_FREE_SPACE")) base.free_space.enabled = false;
+    if (const char* g = std::getenv("LIOTRACK_MAP_GROUND_MARGIN")) base.corridor.map_ground_margin = std::atof(g);
     std::printf("sim %s, %zu frames, HDL-64E\n", scene.c_str(), data.size());
     print_header();
     for (const auto& m : modes) print_row(evaluate(data, mode_config(base, m), m, false, {}));
@@ -339,6 +431,8 @@ int run_eval(int argc, char** argv) {
   base.tracker = TrackerConfig::kitti_pointrcnn(TrackerMethod::LioTrack);
   if (std::getenv("LIOTRACK_NO_ESKF_PRIOR")) base.joint.eskf_prior = false;
   if (const char* a = std::getenv("LIOTRACK_REGISTRATION_ALL")) base.corridor.registration_all_tracks = std::atoi(a) != 0;
+  if (std::getenv("LIOTRACK_NO_FREE_SPACE")) base.free_space.enabled = false;
+  if (const char* g = std::getenv("LIOTRACK_MAP_GROUND_MARGIN")) base.corridor.map_ground_margin = std::atof(g);
   const auto modes = split(argc > 3 ? argv[3] : "plain,none,loose,full");
   std::printf("KITTI 0000, %zu frames, PointRCNN\n", data.size());
   print_header();

@@ -10,7 +10,7 @@ liotrack_add_module(odometry  DEPS liotrack::mapping liotrack::io PRIVATE_DEPS C
 liotrack_add_module(detection DEPS liotrack::mapping liotrack::io PRIVATE_DEPS TBB::tbb tsl::robin_map)
 liotrack_add_module(tracking  DEPS liotrack::io PRIVATE_DEPS Ceres::ceres)
 liotrack_add_module(fusion    DEPS liotrack::tracking liotrack::io PRIVATE_DEPS Ceres::ceres PkgConfig::GEOGRAPHICLIB nlohmann_json::nlohmann_json)
-liotrack_add_module(pipeline  DEPS liotrack::odometry liotrack::tracking liotrack::detection liotrack::eval PRIVATE_DEPS Ceres::ceres liotrack::report)
+liotrack_add_module(pipeline  DEPS liotrack::odometry liotrack::tracking liotrack::detection liotrack::eval PRIVATE_DEPS Ceres::ceres liotrack::report tsl::robin_map)
 liotrack_add_module(eval      DEPS liotrack::io)
 liotrack_add_module(report    DEPS liotrack::eval PRIVATE_DEPS PkgConfig::CAIRO nlohmann_json::nlohmann_json)
 

@@ -100,6 +100,7 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   lt_config.joint = config.joint;
   lt_config.corridor = config.corridor;
   lt_config.map = config.map;
+  lt_config.free_space = config.free_space;
   lt_config.keep_removed = true;
   LioTrack lio_track(lt_config, dataset.calibration(), warnings);
 
@@ -245,9 +246,15 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     rep.map.after = lt_result.static_map;
     // Map cleaning (seed 000, Sec. III-C) against the data set's point labels.
     // Only the filters that ran (a mode that is off would read as "nothing removed").
-    if (lt_result.map.has_label() && (config.corridor.online || config.corridor.offline)) {
-      if (config.corridor.online) flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
-      if (config.corridor.offline) flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
+    const bool free_space = config.free_space.enabled;
+    const bool online = config.corridor.online || (free_space && config.free_space.online && config.corridor.map_latency > 0.0);
+    const bool offline = config.corridor.offline || free_space;
+    if (lt_result.map.has_label() && (online || offline)) {
+      if (online) flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
+      if (offline) flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
+      if (free_space && config.corridor.offline) {
+        flatten(map_cleaning(lt_result, CleaningMode::OfflineCorridors), "map_cleaning.offline_corridors", m);
+      }
       flatten(map_cleaning(lt_result, CleaningMode::Both), "map_cleaning.both", m);
       flatten(map_cleaning(lt_result, CleaningMode::Both), "", rep.map.metrics);
     }

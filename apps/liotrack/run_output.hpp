@@ -9,6 +9,7 @@
 
 #include "liotrack/detection/classical_detector.hpp"
 #include "liotrack/eval/flat_metrics.hpp"
+#include "liotrack/mapping/free_space_filter.hpp"
 #include "liotrack/odometry/odometry_config.hpp"
 #include "liotrack/pipeline/corridor_filter.hpp"
 #include "liotrack/pipeline/joint_config.hpp"
@@ -36,6 +37,7 @@ struct RunConfig {
   JointConfig joint;                   ///< the joint ego-object graph (coupling none|loose|full)
   CorridorConfig corridor;             ///< spatial-temporal corridors (dynamic-point removal)
   LabelledMapConfig map;               ///< the accumulated world map (map.pcd, map cleaning)
+  FreeSpaceConfig free_space;          ///< the map's free-space check (visibility)
 #ifdef LIOTRACK_HAVE_ROSBAG
   RosbagOutputConfig out_bag;          ///< topics and frames of --out-bag
 #endif
@@ -51,6 +53,7 @@ struct RunConfig {
     v("joint", joint, "LIO-Track joint ego-object optimisation (seed 000, Eq. 18)");
     v("corridor", corridor, "spatial-temporal corridor removal of dynamic points (seed 000, Eq. 14)");
     v("map", map, "accumulated world map: the static map of map.pcd");
+    v("free_space", free_space, "removal of map points that other sweeps saw through (offline, and online at map_latency)");
 #ifdef LIOTRACK_HAVE_ROSBAG
     v("out_bag", out_bag, "the results bag of --out-bag (RViz, Foxglove Studio)");
 #endif
@@ -65,6 +68,7 @@ struct RunConfig {
     joint.validate();
     corridor.validate();
     map.validate();
+    free_space.validate();
 #ifdef LIOTRACK_HAVE_ROSBAG
     out_bag.validate();
 #endif

@@ -14,6 +14,7 @@ void CorridorConfig::validate() const {
   require(std::isfinite(ground_clearance) && ground_clearance >= 0.0 && ground_clearance <= margin + 1.0,
           "ground_clearance", "must be in [0, margin + 1] m");
   require(std::isfinite(ground_margin) && ground_margin >= 0.0, "ground_margin", "must be >= 0 m");
+  require(std::isfinite(map_ground_margin) && map_ground_margin >= 0.0, "map_ground_margin", "must be >= 0 m");
   require(std::isfinite(max_coast) && max_coast >= 0.0, "max_coast", "must be >= 0 s");
   require(std::isfinite(max_extrapolation) && max_extrapolation >= 0.0, "max_extrapolation", "must be >= 0 s");
   require(std::isfinite(max_gap) && max_gap > 0.0, "max_gap", "must be > 0 s");
@@ -138,6 +139,12 @@ bool inside(const SE3& T_world_obj, const Vec3& half, const Vec3& half_grown, co
 CorridorFilter::CorridorFilter(const CorridorConfig& config)
     : config_(config), ground_(config.ground_clearance, config.ground_margin) {
   config_.validate();
+}
+
+CorridorFilter CorridorFilter::for_map() const {
+  CorridorConfig c = config_;
+  c.ground_margin = config_.map_ground_margin;
+  return CorridorFilter(c);
 }
 
 // The box grows along its own axes by |v| time_margin: a detection is taken when the beam

@@ -1,8 +1,9 @@
 #include "liotrack/pipeline/labelled_map.hpp"
 
+#include <tsl/robin_map.h>
+
 #include <cmath>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "liotrack/cloud/voxel_key.hpp"
 
@@ -15,7 +16,7 @@ void LabelledMapConfig::validate() const {
 }
 
 struct LabelledMap::Grid {
-  std::unordered_map<VoxelKey, std::uint8_t, VoxelKeyHash> count;
+  tsl::robin_map<VoxelKey, std::uint8_t, VoxelKeyHash> count;
 };
 
 LabelledMap::~LabelledMap() = default;

@@ -20,6 +20,7 @@ void LioTrackConfig::validate() const {
   joint.validate();
   corridor.validate();
   map.validate();
+  free_space.validate();
 }
 
 namespace {
@@ -47,7 +48,8 @@ struct LioTrack::Impl {
   Tracker tracker;
   std::optional<ClassicalDetector> detector;
   ObjectWindow window;
-  CorridorFilter corridor;
+  CorridorFilter corridor;      // registration input (and which tracks are dynamic)
+  CorridorFilter map_corridor;  // the map's flags: corridor.for_map()
   LabelledMap map;
   std::map<int, ObjectCorridor> corridors;
   std::vector<SE3> poses;  // final T_world_lidar of the processed sweeps (detector prediction)
@@ -69,11 +71,15 @@ struct LioTrack::Impl {
     std::size_t end;
   };
   std::deque<MapRange> pending;
+  std::vector<RangeView> views;  // free space: the range images of every keyframe_step-th mapped sweep
+  std::size_t mapped_sweeps = 0;
+  std::optional<GroundHeightGrid> ground;  // free space online: the ground heights of the map so far
 
   Impl(const LioTrackConfig& c, const Calibration& cal, WarningSink s)
       : cfg(c), calib(cal), sink(std::move(s)), odom(odometry_config(c), cal, sink), tracker(c.tracker, sink),
-        window(c.joint, c.tracker.ndd, cal.T_lidar_imu), corridor(c.corridor), map(c.map) {
+        window(c.joint, c.tracker.ndd, cal.T_lidar_imu), corridor(c.corridor), map_corridor(corridor.for_map()), map(c.map) {
     if (cfg.detections == DetectionSource::Classical) detector.emplace(cfg.detector);
+    if (free_space_online() && latency_check_on()) ground.emplace(cfg.free_space.ground_cell, cfg.free_space.ground_percentile);
     odom.set_point_filter([this](const PointCloud& sweep, double stamp, const SE3& T_pred) {
       return filter(sweep, stamp, T_pred);
     });
@@ -93,8 +99,8 @@ struct LioTrack::Impl {
     Stopwatch w;
     std::vector<std::uint8_t> keep;
     std::vector<std::uint8_t> keep_registration;
+    std::vector<MovingObject> moving;
     if (cfg.corridor.online && tracking_on()) {
-      std::vector<MovingObject> moving;
       std::vector<MovingObject> standing;  // registration_all_tracks: the other recent tracks
       for (const Track& tr : tracker.tracks()) {
         if (!tr.eskf() || stamp - tr.t_update > cfg.corridor.max_coast) continue;
@@ -123,7 +129,17 @@ struct LioTrack::Impl {
     if (cfg.map.enabled) {
       sweep_copy = sweep;
       removed_copy.assign(sweep.size(), 0);
-      for (std::size_t i = 0; i < keep.size(); ++i) removed_copy[i] = keep[i] ? 0 : 1;
+      std::vector<std::size_t> gone;
+      for (std::size_t i = 0; i < keep.size(); ++i) {
+        if (!keep[i]) gone.push_back(i);
+      }
+      // The map's rule differs only near the ground (map_ground_margin): the removed points
+      // once more with it.
+      const bool same = cfg.corridor.map_ground_margin == cfg.corridor.ground_margin;
+      const std::vector<std::uint8_t> map_keep =
+          same || gone.empty() ? std::vector<std::uint8_t>(gone.size(), 0)
+                               : map_corridor.filter_sweep(sweep.select(gone), stamp, T_pred, moving);
+      for (std::size_t j = 0; j < gone.size(); ++j) removed_copy[gone[j]] = map_keep[j] ? 0 : 1;
       have_sweep = true;
     }
     timing.corridor += w.elapsed();
@@ -257,6 +273,10 @@ struct LioTrack::Impl {
     if (have_sweep) {
       const std::size_t begin = map.size();
       map.insert(sweep_copy, removed_copy, out.T_world_lidar, f.stamp, f.index);
+      if (cfg.free_space.enabled && mapped_sweeps++ % static_cast<std::size_t>(cfg.free_space.keyframe_step) == 0) {
+        views.push_back({out.T_world_lidar, RangeImage(cfg.free_space.image, sweep_copy.points), f.stamp});
+      }
+      if (ground) ground->add(std::span<const Vec3>(map.cloud().points).subspan(begin));
       if (latency_check_on()) pending.push_back({f.stamp, begin, map.size()});
       check_pending(f.stamp);
       timing.map = w.lap();
@@ -269,8 +289,11 @@ struct LioTrack::Impl {
 
   Smoother& odom_smoother() { return odom.smoother(); }
 
+  // The online map's second check runs for the corridors, the free-space check, or both.
+  [[nodiscard]] bool corridor_check_on() const { return cfg.corridor.online && tracking_on(); }
+  [[nodiscard]] bool free_space_online() const { return cfg.free_space.enabled && cfg.free_space.online; }
   [[nodiscard]] bool latency_check_on() const {
-    return cfg.corridor.online && cfg.corridor.map_latency > 0.0 && tracking_on();
+    return cfg.corridor.map_latency > 0.0 && (corridor_check_on() || free_space_online());
   }
   // The map's second online check: the sweeps captured map_latency ago (all of them at the
   // end of the run) against the corridors of the tracks that are dynamic now.
@@ -305,6 +328,7 @@ struct LioTrack::Impl {
     const double t_from = stitch ? t_lo - kStitchHistory : t_lo;
     std::vector<ObjectCorridor> parts;
     for (const auto& [id, c] : corridors) {
+      if (!corridor_check_on()) break;
       if (c.points.empty() || (!stitch && !corridor.dynamic(c.moving_updates))) continue;
       if (c.points.back().t < t_from || c.points.front().t > t_hi) continue;
       parts.push_back(cut(c, t_from, t_hi));
@@ -318,12 +342,16 @@ struct LioTrack::Impl {
     while (due()) {
       const MapRange r = pending.front();
       pending.pop_front();
-      if (dynamic.empty() || r.end == r.begin) continue;
+      if (r.end == r.begin) continue;
       const std::size_t n = r.end - r.begin;
-      const std::vector<std::uint8_t> flags =
-          corridor.filter_map(std::span<const Vec3>(map.cloud().points).subspan(r.begin, n),
-                              std::span<const double>(map.times()).subspan(r.begin, n), dynamic);
-      map.mark_removed_online(r.begin, flags);
+      const auto points = std::span<const Vec3>(map.cloud().points).subspan(r.begin, n);
+      const auto times = std::span<const double>(map.times()).subspan(r.begin, n);
+      if (!dynamic.empty()) map.mark_removed_online(r.begin, map_corridor.filter_map(points, times, dynamic));
+      // Then the free-space check of what is left, with the views captured until now.
+      if (ground) {
+        const auto removed = std::span<const std::uint8_t>(map.removed_online()).subspan(r.begin, n);
+        map.mark_removed_online(r.begin, free_space_removal(points, times, views, *ground, cfg.free_space, removed));
+      }
     }
   }
 
@@ -336,7 +364,13 @@ struct LioTrack::Impl {
     r.removed_online = map.removed_online();
     r.removed_offline.clear();
     if (cfg.corridor.offline && tracking_on()) {
-      r.removed_offline = corridor.filter_map(map.cloud().points, map.times(), stitch_corridors(r.corridors, cfg.corridor));
+      r.removed_offline = map_corridor.filter_map(map.cloud().points, map.times(), stitch_corridors(r.corridors, cfg.corridor));
+    }
+    r.removed_free_space.clear();
+    if (cfg.free_space.enabled && !views.empty()) {
+      r.removed_free_space = free_space_removal(map.cloud().points, map.times(), views, cfg.free_space, r.removed_offline);
+      if (r.removed_offline.empty()) r.removed_offline.assign(r.map.size(), 0);
+      for (std::size_t i = 0; i < r.map.size(); ++i) r.removed_offline[i] |= r.removed_free_space[i];
     }
     std::vector<std::size_t> kept;
     std::vector<std::size_t> removed;
@@ -400,7 +434,13 @@ MapCleaningResult map_cleaning(const LioTrackResult& result, CleaningMode mode) 
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const bool on = result.removed_online.size() == kept.size() && result.removed_online[i];
     const bool off = result.removed_offline.size() == kept.size() && result.removed_offline[i];
-    kept[i] = mode == CleaningMode::Online ? !on : mode == CleaningMode::Offline ? !off : !(on || off);
+    const bool free = result.removed_free_space.size() == kept.size() && result.removed_free_space[i];
+    switch (mode) {
+      case CleaningMode::Online: kept[i] = !on; break;
+      case CleaningMode::Offline: kept[i] = !off; break;
+      case CleaningMode::Both: kept[i] = !(on || off); break;
+      case CleaningMode::OfflineCorridors: kept[i] = !(off && !free); break;
+    }
   }
   return evaluate_map_cleaning(result.map.label, kept);
 }

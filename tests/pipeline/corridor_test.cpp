@@ -127,6 +127,11 @@ TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
   cfg.ground_margin = 0.25;
   EXPECT_EQ(CorridorFilter(cfg).filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}),
             (std::vector<std::uint8_t>{0, 0, 0, 0, 0, 1, 0}));
+  // The map's filter (for_map) takes map_ground_margin (default 0) instead: the first rule.
+  EXPECT_EQ(cfg.map_ground_margin, 0.0);
+  EXPECT_EQ(CorridorFilter(cfg).for_map().filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}), keep_expected);
+  EXPECT_EQ(CorridorFilter(cfg).for_map().filter_map(pts, times, std::vector<ObjectCorridor>{c}), removed_expected);
+  EXPECT_EQ(CorridorFilter(cfg).for_map().config().ground_margin, 0.0);
   cfg.ground_margin = 0.0;
 
   // Clearance 0: the ring from the box's bottom up (the points at z = 0 go, the side point
@@ -254,6 +259,9 @@ TEST(CorridorConfig, RejectsBadValues) {
     EXPECT_THROW(c.validate(), ConfigError);
     c.ground_clearance = 0.1;
     c.ground_margin = -0.1;
+    EXPECT_THROW(c.validate(), ConfigError);
+    c.ground_margin = 0.2;
+    c.map_ground_margin = -0.1;
     EXPECT_THROW(c.validate(), ConfigError);
   }
   CorridorConfig c;

@@ -38,11 +38,13 @@ struct PipelineRun {
   double ape = 0.0;  // m, translation RMSE, SE(3)-aligned
 };
 
+// The corridors' own figures: the map's free-space check off.
 PipelineRun run_mode(CouplingMode mode, double map_latency = CorridorConfig{}.map_latency, bool online = true,
                      double stitch_gate = CorridorConfig{}.stitch_gate) {
   const SimDataset& data = intersection();
   LioTrackConfig cfg;
   cfg.odometry = odometry_preset("default");
+  cfg.free_space.enabled = false;
   cfg.joint.coupling = mode;
   cfg.corridor.map_latency = map_latency;
   cfg.corridor.online = online;
@@ -84,18 +86,19 @@ TEST(LioTrack, ShortIntersectionCleansTheMapAndTheFilterFreesTheEgo) {
   for (const int c : r.num_coupled) coupled += c;
   EXPECT_GT(coupled, 0);  // the rule admitted objects
   // Limits: the measured values (2026-12-15, the queue scene, with the ESKF prior on the oldest
-  // object state, registration without any tracked box and tracklet stitching; offline PR
-  // 0.9779, RR 0.9496; online with the 1 s map latency PR 0.9802, RR 0.8795; online at capture
-  // only PR 0.9875, RR 0.5981; APE plain 0.0798 m, none 0.0378 m, full 0.0253 m) less a margin
-  // of 0.005 on PR, 0.03 on RR. RR is lower online on these 6 s: the two vehicles behind the ego
+  // object state, registration without any tracked box, tracklet stitching and the map's
+  // ground margin 0; offline PR 0.9878, RR 0.9419; online with the 1 s map latency PR 0.9878,
+  // RR 0.8768; online at capture only PR 0.9927, RR 0.5970; APE plain 0.0798 m, none 0.0378 m,
+  // full 0.0253 m) less a margin of 0.005 on PR, 0.03 on RR. The corridors alone (free space
+  // off: see the next test for it). RR is lower online on these 6 s: the two vehicles behind the ego
   // start at 5.5 and 7 s, so their points are dynamic by label but the pipeline sees them move
   // only at the end (the 300-sweep figures are in docs/benchmarks.md).
-  EXPECT_GE(off.preservation_rate, 0.972);
-  EXPECT_GE(off.rejection_rate, 0.919);
-  EXPECT_GE(on.preservation_rate, 0.975);
-  EXPECT_GE(on.rejection_rate, 0.849);
-  EXPECT_GE(cap.preservation_rate, 0.982);
-  EXPECT_GE(cap.rejection_rate, 0.568);
+  EXPECT_GE(off.preservation_rate, 0.982);
+  EXPECT_GE(off.rejection_rate, 0.911);
+  EXPECT_GE(on.preservation_rate, 0.982);
+  EXPECT_GE(on.rejection_rate, 0.846);
+  EXPECT_GE(cap.preservation_rate, 0.987);
+  EXPECT_GE(cap.rejection_rate, 0.567);
   // Tracklet stitching: the queue vehicles seen only now and then. Without it offline RR was
   // 0.8488 and online 0.8058 (measured, same run otherwise).
   const PipelineRun unstitched = run_mode(CouplingMode::Full, CorridorConfig{}.map_latency, true, 0.0);
@@ -143,24 +146,87 @@ TEST(LioTrack, RegistrationLeavesOutTrackedBoxesTheMapKeepsThem) {
   EXPECT_LE(on_map, off_map + 50);
 }
 
+// The free-space check on top of the corridors (the defaults), on 10 s of the intersection
+// (the ego waiting; crossing traffic, pedestrians, far objects): what the corridors miss (the
+// objects never detected or too rarely to be tracked) goes; the ego is untouched (the check
+// works on the map only). The offline corridors' own flags come from the same run
+// (CleaningMode::OfflineCorridors).
+TEST(LioTrack, FreeSpaceRemovesWhatTheCorridorsMiss) {
+  ScenarioConfig sc = scenario_preset(SceneKind::Intersection);
+  sc.lidar = lidar_preset("hdl64");
+  set_duration(sc, 10.0);  // the ego's wait shortened to fit, as `liotrack run --frames 100` does
+  const SimDataset data(simulate(sc));
+  LioTrackConfig cfg;
+  cfg.odometry = odometry_preset("default");
+  const LioTrackResult r = run_lio_track(data, cfg);
+  ASSERT_EQ(r.removed_free_space.size(), r.map.size());
+  std::size_t by_free_space = 0;
+  for (std::size_t i = 0; i < r.map.size(); ++i) {
+    by_free_space += r.removed_free_space[i];
+    if (r.removed_free_space[i]) {
+      ASSERT_TRUE(r.removed_offline[i]);  // part of the offline flags
+    }
+  }
+  const MapCleaningResult corridors = map_cleaning(r, CleaningMode::OfflineCorridors);
+  const MapCleaningResult off = map_cleaning(r, CleaningMode::Offline);
+  const MapCleaningResult on = map_cleaning(r, CleaningMode::Online);
+  std::printf("offline corridors only: PR %.4f RR %.4f; with free space: PR %.4f RR %.4f (%zu points); online PR %.4f "
+              "RR %.4f\n",
+              corridors.preservation_rate, corridors.rejection_rate, off.preservation_rate, off.rejection_rate,
+              by_free_space, on.preservation_rate, on.rejection_rate);
+  // Limits: the measured values (2026-12-15: offline corridors PR 0.9813 RR 0.9289, with free
+  // space PR 0.9799 RR 0.9383; online PR 0.9746 RR 0.9198) less 0.005 on PR, 0.02 on RR; the
+  // gain half the measured 0.0094, the PR cost twice the measured 0.0014.
+  EXPECT_GT(off.rejection_rate, corridors.rejection_rate + 0.005);
+  EXPECT_GT(off.preservation_rate, corridors.preservation_rate - 0.003);
+  EXPECT_GE(off.rejection_rate, 0.918);
+  EXPECT_GE(off.preservation_rate, 0.975);
+  EXPECT_GE(on.rejection_rate, 0.900);
+  EXPECT_GE(on.preservation_rate, 0.970);
+  // Without the check: the same ego trajectory, no free-space flags.
+  LioTrackConfig no_fs = cfg;
+  no_fs.free_space.enabled = false;
+  const LioTrackResult r0 = run_lio_track(data, no_fs);
+  EXPECT_TRUE(r0.removed_free_space.empty());
+  ASSERT_EQ(r0.trajectory.size(), r.trajectory.size());
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    EXPECT_TRUE(r0.trajectory[i].T_world_body.translation() == r.trajectory[i].T_world_body.translation()) << i;
+  }
+  const MapCleaningResult off0 = map_cleaning(r0, CleaningMode::Offline);
+  EXPECT_EQ(off0.rejection_rate, corridors.rejection_rate);
+}
+
 TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {
   LioTrackConfig cfg;
   cfg.joint.sigma_fast[0] = -1.0;
   EXPECT_THROW(LioTrack(cfg, Calibration{}), ConfigError);
-  // Detections none: plain LIO, no tracks, nothing removed.
-  LioTrackConfig none;
-  none.odometry = odometry_preset("default");
-  none.detections = DetectionSource::None;
-  LioTrack lt(none, intersection().calibration());
-  for (std::size_t i = 0; i < 5; ++i) {
-    const LioTrackStep s = lt.process(intersection().frame(i));
-    EXPECT_TRUE(s.tracks_world.empty());
-    EXPECT_EQ(s.num_removed_online, 0u);
+  // Detections none: plain LIO, no tracks, nothing removed before registration; the map loses
+  // only what the free-space check removes (nothing with it off).
+  for (const bool free_space : {false, true}) {
+    LioTrackConfig none;
+    none.odometry = odometry_preset("default");
+    none.detections = DetectionSource::None;
+    none.free_space.enabled = free_space;
+    LioTrack lt(none, intersection().calibration());
+    for (std::size_t i = 0; i < 12; ++i) {
+      const LioTrackStep s = lt.process(intersection().frame(i));
+      EXPECT_TRUE(s.tracks_world.empty());
+      EXPECT_EQ(s.num_removed_online, 0u);
+    }
+    LioTrackResult r;
+    lt.finish(r);
+    if (!free_space) {
+      EXPECT_TRUE(r.removed_points.empty());
+      EXPECT_EQ(r.static_map.size(), r.map.size());
+      EXPECT_TRUE(r.removed_free_space.empty());
+      continue;
+    }
+    ASSERT_EQ(r.removed_free_space.size(), r.map.size());
+    for (std::size_t i = 0; i < r.map.size(); ++i) ASSERT_EQ(r.removed_offline[i], r.removed_free_space[i]);
+    std::size_t gone = 0;
+    for (std::size_t i = 0; i < r.map.size(); ++i) gone += r.removed_offline[i] || r.removed_online[i];
+    EXPECT_EQ(r.removed_points.size(), gone);
   }
-  LioTrackResult r;
-  lt.finish(r);
-  EXPECT_TRUE(r.removed_points.empty());
-  EXPECT_EQ(r.static_map.size(), r.map.size());
 }
 
 }  // namespace

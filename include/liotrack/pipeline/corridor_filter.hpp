@@ -36,7 +36,10 @@ struct CorridorConfig {
   /// above the box's bottom or higher, so that the ground around a vehicle stays; under that
   /// footprint the box reaches down by the full margin (wheels, a low box estimate).
   double ground_clearance = 0.1;
-  double ground_margin = 0.2;  ///< m, footprint growth within which low points are still removed
+  double ground_margin = 0.2;  ///< m, footprint growth within which low points are still removed (registration input)
+  /// m, the same for the map (its online flags and the offline filter): the ground next to a
+  /// vehicle is static structure the map keeps, while registration loses nothing by leaving it out.
+  double map_ground_margin = 0.0;
   double time_margin = 0.1;    ///< s, boxes also grow by |v| times this along their axes
   double max_coast = 0.5;      ///< s, online: tracks not updated for longer are not used
   double max_extrapolation = 1.0;   ///< s, offline: a corridor reaches this far before/after its ends (CLAV)
@@ -67,7 +70,8 @@ struct CorridorConfig {
     v("moving_speed", moving_speed, "m/s, speed from which an update counts as in motion");
     v("margin", margin, "m, box growth on every side");
     v("ground_clearance", ground_clearance, "m, above the box bottom: lowest point removed outside the footprint");
-    v("ground_margin", ground_margin, "m, footprint growth within which low points are still removed");
+    v("ground_margin", ground_margin, "m, footprint growth within which low points are still removed (registration)");
+    v("map_ground_margin", map_ground_margin, "m, the same for the map (online flags, offline filter)");
     v("time_margin", time_margin, "s, box growth by |velocity| times this (detection timing)");
     v("max_coast", max_coast, "s, online: age of the last update of a track used");
     v("max_extrapolation", max_extrapolation, "s, offline: reach beyond the corridor's ends");
@@ -129,6 +133,9 @@ class CorridorFilter {
   [[nodiscard]] std::vector<std::uint8_t> filter_map(std::span<const Vec3> points_world,
                                                      std::span<const double> times,
                                                      std::span<const ObjectCorridor> corridors) const;
+
+  /// The filter of the map: this one with ground_margin = map_ground_margin.
+  [[nodiscard]] CorridorFilter for_map() const;
 
   /// Whether a track with this many moving updates is dynamic (moving_updates > k_steps).
   [[nodiscard]] bool dynamic(int moving_updates) const { return moving_updates > config_.k_steps; }

@@ -26,6 +26,7 @@
 #include "liotrack/core/warnings.hpp"
 #include "liotrack/detection/classical_detector.hpp"
 #include "liotrack/eval/map_cleaning.hpp"
+#include "liotrack/mapping/free_space_filter.hpp"
 #include "liotrack/odometry/lio_odometry.hpp"
 #include "liotrack/pipeline/corridor_filter.hpp"
 #include "liotrack/pipeline/joint_config.hpp"
@@ -46,6 +47,9 @@ struct LioTrackConfig {
   JointConfig joint;
   CorridorConfig corridor;
   LabelledMapConfig map;
+  /// Offline, after the corridors: map points that later or earlier sweeps saw through
+  /// (mapping/free_space_filter.hpp), from a range image of every keyframe_step-th sweep.
+  FreeSpaceConfig free_space;
   bool keep_removed = true;  ///< LioTrackResult::removed_points holds the removed points
 
   template <class V>
@@ -57,6 +61,7 @@ struct LioTrackConfig {
     v("joint", joint, "joint ego-object optimisation");
     v("corridor", corridor, "spatial-temporal corridor filter");
     v("map", map, "accumulated labelled world map");
+    v("free_space", free_space, "offline free-space check of the map (visibility)");
     v("keep_removed", keep_removed, "return the removed points as a cloud");
   }
   void validate() const;
@@ -99,7 +104,8 @@ struct LioTrackResult {
   PointCloud map;                       ///< every accumulated point (labels when the data has them)
   std::vector<double> map_times;        ///< s, capture time of each map point
   std::vector<std::uint8_t> removed_online;   ///< per map point
-  std::vector<std::uint8_t> removed_offline;  ///< per map point (empty without offline filtering)
+  std::vector<std::uint8_t> removed_offline;  ///< per map point: corridors or free space (empty without either)
+  std::vector<std::uint8_t> removed_free_space;  ///< per map point: by the free-space check (empty when off)
   PointCloud static_map;                ///< map points removed by neither filter
   PointCloud removed_points;            ///< the others (keep_removed)
 };
@@ -135,8 +141,10 @@ class LioTrack {
                                            const WarningSink& warnings = {}, const ProgressSink& progress = {});
 
 /// Map-cleaning rates (eval/map_cleaning.hpp) of a result whose map has labels: kept = not
-/// removed online (online), not removed offline (offline), or neither (both).
-enum class CleaningMode : std::uint8_t { Online, Offline, Both };
+/// removed online (online), not removed offline (offline: corridors or free space), neither
+/// (both), or not removed by the offline corridors (offline_corridors: the offline flags
+/// without those of the free-space check).
+enum class CleaningMode : std::uint8_t { Online, Offline, Both, OfflineCorridors };
 [[nodiscard]] MapCleaningResult map_cleaning(const LioTrackResult& result, CleaningMode mode);
 
 }  // namespace liotrack
