@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <deque>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "liotrack/core/stopwatch.hpp"
@@ -31,6 +32,8 @@ Object3D with_pose(Object3D o, const SE3& T_world_obj, const Vec6& xi) {
   o.velocity = T_world_obj.so3() * Vec3(xi.head<3>());
   return o;
 }
+
+bool is_pedestrian(ObjectClass c) { return c == ObjectClass::Pedestrian || c == ObjectClass::PersonSitting; }
 
 Object3D to_lidar(Object3D o, const SE3& T_lidar_world) {
   o.box = o.box.transformed(T_lidar_world);
@@ -251,15 +254,22 @@ struct LioTrack::Impl {
       window.read_back(odom_smoother());
       std::map<int, const ObjectState*> newest;
       for (const WindowObject* o : window.observed_at(f.index)) newest[o->id] = &o->states.back();
+      std::set<int> pedestrians;  // track ids of the pedestrian class group
+      for (const Track& tr : tracker.tracks()) {
+        if (is_pedestrian(tr.cls)) pedestrians.insert(tr.id);
+      }
       if (cfg.joint.velocity_feedback) {
-        for (const auto& [id, s] : newest) tracker.set_track_velocity(id, s->xi);
+        for (const auto& [id, s] : newest) {
+          if (!cfg.joint.velocity_feedback_pedestrians && pedestrians.count(id)) continue;
+          tracker.set_track_velocity(id, s->xi);
+        }
       }
       const SE3 T_lw = out.T_world_lidar.inverse();
       for (const Object3D& o : track_step.objects) {
         const auto it = newest.find(o.id);
-        Object3D r = (cfg.joint.report_optimized && it != newest.end())
-                         ? with_pose(o, it->second->T_world_obj, it->second->xi)
-                         : o;
+        const bool optimized =
+            cfg.joint.report_optimized && (cfg.joint.report_optimized_pedestrians || !is_pedestrian(o.cls));
+        Object3D r = (optimized && it != newest.end()) ? with_pose(o, it->second->T_world_obj, it->second->xi) : o;
         out.tracks_world.push_back(r);
         out.tracks_lidar.push_back(to_lidar(r, T_lw));
       }

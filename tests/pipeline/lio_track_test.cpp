@@ -151,11 +151,20 @@ TEST(LioTrack, RegistrationLeavesOutTrackedBoxesTheMapKeepsThem) {
 // objects never detected or too rarely to be tracked) goes; the ego is untouched (the check
 // works on the map only). The offline corridors' own flags come from the same run
 // (CleaningMode::OfflineCorridors).
+// 10 s of the intersection preset (the ego's wait shortened to fit, as `liotrack run
+// --frames 100` does), HDL-64E. Rendered once.
+const SimDataset& intersection_10s() {
+  static const SimDataset data = [] {
+    ScenarioConfig sc = scenario_preset(SceneKind::Intersection);
+    sc.lidar = lidar_preset("hdl64");
+    set_duration(sc, 10.0);
+    return SimDataset(simulate(sc));
+  }();
+  return data;
+}
+
 TEST(LioTrack, FreeSpaceRemovesWhatTheCorridorsMiss) {
-  ScenarioConfig sc = scenario_preset(SceneKind::Intersection);
-  sc.lidar = lidar_preset("hdl64");
-  set_duration(sc, 10.0);  // the ego's wait shortened to fit, as `liotrack run --frames 100` does
-  const SimDataset data(simulate(sc));
+  const SimDataset& data = intersection_10s();
   LioTrackConfig cfg;
   cfg.odometry = odometry_preset("default");
   const LioTrackResult r = run_lio_track(data, cfg);
@@ -194,6 +203,44 @@ TEST(LioTrack, FreeSpaceRemovesWhatTheCorridorsMiss) {
   }
   const MapCleaningResult off0 = map_cleaning(r0, CleaningMode::Offline);
   EXPECT_EQ(off0.rejection_rate, corridors.rejection_rate);
+}
+
+// Pedestrians are reported with the ESKF's pose (joint.report_optimized_pedestrians off), the
+// other classes with the window's optimised pose: against a run that reports every track with
+// the ESKF's pose (the rest of the run is the same), the pedestrians agree exactly and the
+// vehicles do not. On 6 s of the urban preset (pedestrians on the pavements, cars).
+TEST(LioTrack, PedestriansAreReportedWithTheEskfPose) {
+  ScenarioConfig sc = scenario_preset(SceneKind::Urban);
+  sc.lidar = lidar_preset("hdl64");
+  set_duration(sc, 6.0);
+  const SimDataset data(simulate(sc));
+  LioTrackConfig cfg;
+  cfg.odometry = odometry_preset("default");
+  cfg.free_space.enabled = false;  // the map does not matter here
+  LioTrackConfig eskf = cfg;
+  eskf.joint.report_optimized = false;
+  const LioTrackResult r = run_lio_track(data, cfg);
+  const LioTrackResult e = run_lio_track(data, eskf);
+  ASSERT_EQ(r.tracks_world.size(), e.tracks_world.size());
+  int pedestrians = 0;
+  int vehicles_moved = 0;
+  for (std::size_t i = 0; i < r.tracks_world.size(); ++i) {
+    ASSERT_EQ(r.tracks_world[i].size(), e.tracks_world[i].size()) << i;
+    for (std::size_t j = 0; j < r.tracks_world[i].size(); ++j) {
+      const Object3D& a = r.tracks_world[i][j];
+      const Object3D& b = e.tracks_world[i][j];
+      ASSERT_EQ(a.id, b.id);
+      if (a.cls == ObjectClass::Pedestrian) {
+        ++pedestrians;
+        EXPECT_TRUE(a.box.center == b.box.center) << "frame " << i << " track " << a.id;
+      } else if ((a.box.center - b.box.center).norm() > 1e-6) {
+        ++vehicles_moved;
+      }
+    }
+  }
+  std::printf("%d pedestrian reports, %d vehicle reports with an optimised pose\n", pedestrians, vehicles_moved);
+  EXPECT_GT(pedestrians, 0);
+  EXPECT_GT(vehicles_moved, 0);
 }
 
 TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {

@@ -48,6 +48,11 @@ struct JointConfig {
   int max_tight_objects = 8;           ///< tightly coupled objects per sweep, nearest first
   bool velocity_feedback = true;       ///< optimised velocity -> ESKF after each solve (the paper's form)
   bool report_optimized = true;        ///< reported tracks carry the optimised pose (else the ESKF's)
+  /// The same two for pedestrians (Pedestrian, Person_sitting): the window's pedestrian states
+  /// localise worse than their ESKF (measured: docs/lio_track.md), so by default pedestrians
+  /// are reported with the ESKF's pose.
+  bool report_optimized_pedestrians = false;
+  bool velocity_feedback_pedestrians = true;
   bool eskf_prior = true;              ///< the oldest state's prior is the ESKF posterior (r_E; else r_P and its detection)
 
   template <class V>
@@ -68,6 +73,8 @@ struct JointConfig {
     v("max_tight_objects", max_tight_objects, "tightly coupled objects per sweep");
     v("velocity_feedback", velocity_feedback, "feed the optimised velocity to the ESKF");
     v("report_optimized", report_optimized, "report the optimised object poses");
+    v("report_optimized_pedestrians", report_optimized_pedestrians, "the same for pedestrians (with report_optimized)");
+    v("velocity_feedback_pedestrians", velocity_feedback_pedestrians, "velocity feedback for pedestrians too (with velocity_feedback)");
     v("eskf_prior", eskf_prior, "prior of the oldest object state: the ESKF posterior (else a velocity prior)");
   }
   /// Throws ConfigError naming the field.
