@@ -134,7 +134,7 @@ void write_map_cleaning_figure(const LioTrackResult& result, const std::filesyst
     f.set_x_range(origin.x() - radius, origin.x() + radius);
     f.set_y_range(origin.y() - radius, origin.y() + radius);
   };
-  report::Figure before("Map before corridor filtering", "x (m)", "y (m)");
+  report::Figure before("Map before cleaning", "x (m)", "y (m)");
   axes(before);
   before.add(stat);
   before.add(dyn);
@@ -149,7 +149,7 @@ void write_map_cleaning_figure(const LioTrackResult& result, const std::filesyst
   for (const Vec3& p : result.removed_points.points) {
     if (near(p)) gone.xy.push_back(p.head<2>());
   }
-  report::Figure after("Map after corridor filtering", "x (m)", "y (m)");
+  report::Figure after("Map after cleaning (corridors, free space)", "x (m)", "y (m)");
   axes(after);
   after.add(gone);
   after.add(kept);

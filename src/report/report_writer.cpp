@@ -195,7 +195,7 @@ void write_report(const RunReport& r, const std::filesystem::path& dir, const Re
   std::vector<Part> parts;
   if (!r.trajectory.empty()) parts.push_back({"trajectory", "Trajectory", trajectory_section(ctx)});
   if (!r.tracking.empty()) parts.push_back({"tracking", "Tracking", tracking_section(ctx, index_map)});
-  if (!r.map.empty()) parts.push_back({"map", "Static map and corridor filtering", map_section(ctx)});
+  if (!r.map.empty()) parts.push_back({"map", "Static map and map cleaning", map_section(ctx)});
   if (!r.obstacles.empty()) parts.push_back({"obstacles", "Obstacles (camera-LiDAR)", obstacle_section(ctx)});
   if (!r.timing.empty()) parts.push_back({"timing", "Timing per stage", timing_section(ctx)});
   if (r.peak_memory_bytes) parts.push_back({"memory", "Memory", memory_section(ctx)});

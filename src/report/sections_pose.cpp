@@ -1,5 +1,5 @@
 // Sections of the ego side of a run: trajectory (seed 000, Sec. IV-A, APE/RPE), the static map
-// before/after corridor filtering (Sec. III-C, Fig. 4), timing, memory, free tables, provenance.
+// before/after map cleaning (Sec. III-C, Fig. 4), timing, memory, free tables, provenance.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -199,7 +199,7 @@ std::string map_section(SectionContext& ctx) {
   for (const auto& [key, idx] : picked) {
     const bool before = std::string(key) == "before";
     const PointCloud& c = before ? *d.before : *d.after;
-    Figure f(before ? "Map before corridor filtering" : "Map after corridor filtering", "x [m]", "y [m]");
+    Figure f(before ? "Map before cleaning" : "Map after cleaning (corridors, free space)", "x [m]", "y [m]");
     f.set_equal_aspect(true);
     if (any) {
       const double m = 0.03 * extent;
@@ -223,7 +223,7 @@ std::string map_section(SectionContext& ctx) {
       f.add(std::move(s));
     }
     h += ctx.figure(f, std::string("map_") + key,
-                    std::string(before ? "Before" : "After") + " corridor filtering: " + format_number(double(c.size())) +
+                    std::string(before ? "Before" : "After") + " cleaning: " + format_number(double(c.size())) +
                         " points (" + format_number(double(idx.size())) + " drawn, one per " + format_number(cell) +
                         " m cell)" + (c.has_label() ? "" : "; colour: height " + format_number(z_lo) + " .. " +
                                                            format_number(z_hi) + " m"));

@@ -161,7 +161,7 @@ std::string viewer_data_js(const RunReport& r, const std::map<int, Color>& id_co
     maps.push_back({{"key", key}, {"name", name}, {"count", idx.size()}, {"positions", base64_floats(pos)},
                     {"dynamic", cloud.has_label() ? json(base64(dyn.data(), dyn.size())) : json(nullptr)}});
   };
-  if (r.map.after) add_map(*r.map.after, "after", "Static map (after corridor filtering)");
+  if (r.map.after) add_map(*r.map.after, "after", "Static map (after cleaning)");
   if (r.map.before) add_map(*r.map.before, "before", "Map before filtering");
   data["maps"] = maps;
   data["z_range"] = heights.empty() ? json{0.0, 1.0}

@@ -1,7 +1,8 @@
 #pragma once
-// Free-space check of an accumulated map (offline): a map point is removed when other sweeps
-// saw through it. For each kept view (a sweep's range image at its pose), the point is
-// moved into the view's sensor frame at range r; the view's nearest return in its direction
+// Free-space check of an accumulated map: a map point is removed when other sweeps saw through
+// it (LioTrack runs it offline and, with `online`, in the map's latency check). For each kept
+// view (a sweep's range image at its pose), the point is moved into the view's sensor frame at
+// range r; the view's nearest return in its direction
 // (range_image.hpp, within `window` pixels) at range R votes
 //   free      R > r + margin + range_margin * r   (the beam passed where the point was),
 //   occupied  |R - r| <= that margin               (the view saw something there),
@@ -45,7 +46,7 @@ struct FreeSpaceConfig {
 
   template <class V>
   void fields(V& v) {
-    v("enabled", enabled, "remove map points that other sweeps saw through (offline)");
+    v("enabled", enabled, "remove map points that other sweeps saw through (offline; online too with online)");
     v("keyframe_step", keyframe_step, "sweeps: every n-th sweep is kept as a range image");
     v("image", image, "range image of a kept sweep");
     v("window", window, "pixels around a point's direction whose returns count");

@@ -5,7 +5,7 @@
 // point: a return in the point's direction, farther than the point.
 //
 // Directions: azimuth atan2(y, x) in [-180, 180) deg, column floor((azimuth + 180) / azimuth_step)
-// (wrapping); elevation atan2(z, hypot(x, y)), row floor((elevation - min_elevation) /
+// (wrapping); elevation atan2(z, sqrt(x^2 + y^2)), row floor((elevation - min_elevation) /
 // elevation_step), directions outside [min_elevation, max_elevation) have no pixel.
 // Memory: 4 bytes a pixel (0.5 x 0.5 deg over 50 deg: 72000 pixels, 288 kB).
 
