@@ -62,6 +62,11 @@ void register_run(CLI::App& app) {
     // (pier edges, quay walls and moored boats never become tracks; docs/detection.md).
     const bool harbour = o->input.sim_scene == "harbour";
     if (harbour) cfg.detector = classical_detector_preset("harbour");
+    // The free-space check needs poses that agree over its time window; on water the odometry
+    // does not follow the vessel (2-6 correspondences a sweep, docs/odometry.md: APE 4.65 m on
+    // 300 sweeps), and the check then sees through the quays (offline PR 0.81 -> 0.63), so it
+    // is off there (--set free_space.enabled=true turns it on).
+    if (harbour) cfg.free_space.enabled = false;
     const auto classical_tracking = [harbour] {
       return harbour ? TrackerConfig::with_harbour_boats(classical_tracker_config()) : classical_tracker_config();
     };

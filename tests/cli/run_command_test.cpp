@@ -56,6 +56,20 @@ TEST(RunCommand, SimulatedTrucksAndVansAreScoredAsTheDetectorsCars) {
   EXPECT_GT(m["mot.car.clear.mota"].get<double>(), 0.6);
 }
 
+// The harbour (odometry on water drifts by metres): the free-space check is off there, so the
+// metrics have no corridors-only offline figures; on urban it is on.
+TEST(RunCommand, HarbourRunsWithoutTheFreeSpaceCheck) {
+  const fs::path dir = liotrack::testing::temp_dir();
+  for (const std::string scene : {"harbour", "urban"}) {
+    const fs::path out = dir / scene;
+    const ExeResult r = run_exe("run --sim-scene " + scene + " --frames 20 --no-report --out " + out.string() + " -q", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto m = read_json(out / "metrics.json");
+    EXPECT_EQ(m.contains("map_cleaning.offline_corridors.rejection_rate"), scene == "urban") << scene;
+    EXPECT_TRUE(m.contains("map_cleaning.offline.rejection_rate")) << scene;
+  }
+}
+
 TEST(RunCommand, KittiLidarOnlyOn30Sweeps) {
   LIOTRACK_REQUIRE_KITTI(kitti);
   const fs::path dir = liotrack::testing::temp_dir();
