@@ -41,8 +41,8 @@ std::optional<Pixel> RangeImage::pixel(const Vec3& p) const {
   if (xy == 0.0 && p.z() == 0.0) return std::nullopt;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   const double el = std::atan2(p.z(), xy) * kDeg;
-  const double row = std::floor((el - config_.min_elevation) / config_.elevation_step);
-  if (!(row >= 0.0 && row < rows_)) return std::nullopt;
+  if (!(el >= config_.min_elevation && el < config_.max_elevation)) return std::nullopt;
+  const double row = std::min(std::floor((el - config_.min_elevation) / config_.elevation_step), rows_ - 1.0);
   const double az = std::atan2(p.y(), p.x()) * kDeg;
   int col = static_cast<int>(std::floor((az + 180.0) / config_.azimuth_step));
   col = ((col % cols_) + cols_) % cols_;  // az = 180 (atan2 of -0 y) wraps to column 0

@@ -47,6 +47,17 @@ TEST(RangeImage, PixelsOfHandPickedDirections) {
   EXPECT_FALSE(img.pixel(direction(10.0, -31.0, 5.0)));
   EXPECT_FALSE(img.pixel(Vec3::Zero()));
   EXPECT_FALSE(img.pixel(Vec3(std::nan(""), 1.0, 0.0)));
+  // A span that is not a whole number of rows: [-10, 10.3) in 1-deg rows, 21 rows; 10.4 deg
+  // (inside the last row's extent, beyond max_elevation) has no pixel, 10.2 deg is row 20.
+  RangeImageConfig odd;
+  odd.elevation_step = 1.0;
+  odd.min_elevation = -10.0;
+  odd.max_elevation = 10.3;
+  const RangeImage o(odd, {});
+  EXPECT_EQ(o.rows(), 21);
+  EXPECT_FALSE(o.pixel(direction(0.0, 10.4, 5.0)));
+  ASSERT_TRUE(o.pixel(direction(0.0, 10.2, 5.0)));
+  EXPECT_EQ(o.pixel(direction(0.0, 10.2, 5.0))->row, 20);
 }
 
 TEST(RangeImage, MinRangeEqualsBruteForce) {
