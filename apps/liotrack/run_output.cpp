@@ -246,13 +246,13 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
     rep.map.after = lt_result.static_map;
     // Map cleaning (seed 000, Sec. III-C) against the data set's point labels.
     // Only the filters that ran (a mode that is off would read as "nothing removed").
-    const bool free_space = config.free_space.enabled;
-    const bool online = config.corridor.online || (free_space && config.free_space.online && config.corridor.map_latency > 0.0);
-    const bool offline = config.corridor.offline || free_space;
+    const LioTrackConfig& lc = lio_track.config();
+    const bool online = lc.corridors_online() || lc.free_space_online();
+    const bool offline = lc.corridors_offline() || lc.free_space_offline();
     if (lt_result.map.has_label() && (online || offline)) {
       if (online) flatten(map_cleaning(lt_result, CleaningMode::Online), "map_cleaning.online", m);
       if (offline) flatten(map_cleaning(lt_result, CleaningMode::Offline), "map_cleaning.offline", m);
-      if (free_space && config.corridor.offline) {
+      if (lc.corridors_offline() && lc.free_space_offline()) {
         flatten(map_cleaning(lt_result, CleaningMode::OfflineCorridors), "map_cleaning.offline_corridors", m);
       }
       flatten(map_cleaning(lt_result, CleaningMode::Both), "map_cleaning.both", m);

@@ -24,6 +24,17 @@ void LioTrackConfig::validate() const {
   free_space.validate();
 }
 
+bool LioTrackConfig::corridors_online() const {
+  return map.enabled && corridor.online && detections != DetectionSource::None;
+}
+bool LioTrackConfig::corridors_offline() const {
+  return map.enabled && corridor.offline && detections != DetectionSource::None;
+}
+bool LioTrackConfig::free_space_online() const {
+  return map.enabled && free_space.enabled && free_space.online && corridor.map_latency > 0.0;
+}
+bool LioTrackConfig::free_space_offline() const { return map.enabled && free_space.enabled; }
+
 namespace {
 
 Object3D with_pose(Object3D o, const SE3& T_world_obj, const Vec6& xi) {
@@ -82,7 +93,7 @@ struct LioTrack::Impl {
       : cfg(c), calib(cal), sink(std::move(s)), odom(odometry_config(c), cal, sink), tracker(c.tracker, sink),
         window(c.joint, c.tracker.ndd, cal.T_lidar_imu), corridor(c.corridor), map_corridor(corridor.for_map()), map(c.map) {
     if (cfg.detections == DetectionSource::Classical) detector.emplace(cfg.detector);
-    if (free_space_online() && latency_check_on()) ground.emplace(cfg.free_space.ground_cell, cfg.free_space.ground_percentile);
+    if (cfg.free_space_online()) ground.emplace(cfg.free_space.ground_cell, cfg.free_space.ground_percentile);
     odom.set_point_filter([this](const PointCloud& sweep, double stamp, const SE3& T_pred) {
       return filter(sweep, stamp, T_pred);
     });
@@ -300,10 +311,8 @@ struct LioTrack::Impl {
   Smoother& odom_smoother() { return odom.smoother(); }
 
   // The online map's second check runs for the corridors, the free-space check, or both.
-  [[nodiscard]] bool corridor_check_on() const { return cfg.corridor.online && tracking_on(); }
-  [[nodiscard]] bool free_space_online() const { return cfg.free_space.enabled && cfg.free_space.online; }
   [[nodiscard]] bool latency_check_on() const {
-    return cfg.corridor.map_latency > 0.0 && (corridor_check_on() || free_space_online());
+    return cfg.corridor.map_latency > 0.0 && (cfg.corridors_online() || cfg.free_space_online());
   }
   // The map's second online check: the sweeps captured map_latency ago (all of them at the
   // end of the run) against the corridors of the tracks that are dynamic now.
@@ -338,7 +347,7 @@ struct LioTrack::Impl {
     const double t_from = stitch ? t_lo - kStitchHistory : t_lo;
     std::vector<ObjectCorridor> parts;
     for (const auto& [id, c] : corridors) {
-      if (!corridor_check_on()) break;
+      if (!cfg.corridors_online()) break;
       if (c.points.empty() || (!stitch && !corridor.dynamic(c.moving_updates))) continue;
       if (c.points.back().t < t_from || c.points.front().t > t_hi) continue;
       parts.push_back(cut(c, t_from, t_hi));
@@ -373,11 +382,11 @@ struct LioTrack::Impl {
     r.map_times = map.times();
     r.removed_online = map.removed_online();
     r.removed_offline.clear();
-    if (cfg.corridor.offline && tracking_on()) {
+    if (cfg.corridors_offline()) {
       r.removed_offline = map_corridor.filter_map(map.cloud().points, map.times(), stitch_corridors(r.corridors, cfg.corridor));
     }
     r.removed_free_space.clear();
-    if (cfg.free_space.enabled && !views.empty()) {
+    if (cfg.free_space_offline() && !views.empty()) {
       r.removed_free_space = free_space_removal(map.cloud().points, map.times(), views, cfg.free_space, r.removed_offline);
       if (r.removed_offline.empty()) r.removed_offline.assign(r.map.size(), 0);
       for (std::size_t i = 0; i < r.map.size(); ++i) r.removed_offline[i] |= r.removed_free_space[i];

@@ -243,6 +243,21 @@ TEST(LioTrack, PedestriansAreReportedWithTheEskfPose) {
   EXPECT_GT(vehicles_moved, 0);
 }
 
+TEST(LioTrack, WhichFiltersFlagTheMap) {
+  LioTrackConfig c;
+  EXPECT_TRUE(c.corridors_online() && c.corridors_offline() && c.free_space_online() && c.free_space_offline());
+  c.detections = DetectionSource::None;  // no tracks: no corridors, the free-space check still runs
+  EXPECT_FALSE(c.corridors_online() || c.corridors_offline());
+  EXPECT_TRUE(c.free_space_online() && c.free_space_offline());
+  c = {};
+  c.corridor.map_latency = 0.0;  // the free-space check runs online only in the latency check
+  EXPECT_TRUE(c.corridors_online());
+  EXPECT_FALSE(c.free_space_online());
+  c = {};
+  c.map.enabled = false;  // no map, nothing to flag
+  EXPECT_FALSE(c.corridors_online() || c.corridors_offline() || c.free_space_online() || c.free_space_offline());
+}
+
 TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {
   LioTrackConfig cfg;
   cfg.joint.sigma_fast[0] = -1.0;

@@ -65,6 +65,13 @@ struct LioTrackConfig {
     v("keep_removed", keep_removed, "return the removed points as a cloud");
   }
   void validate() const;
+
+  // Which filters flag the labelled map (all false without the map): the corridors need
+  // detections; the free-space check runs online only in the latency check (map_latency > 0).
+  [[nodiscard]] bool corridors_online() const;
+  [[nodiscard]] bool corridors_offline() const;
+  [[nodiscard]] bool free_space_online() const;
+  [[nodiscard]] bool free_space_offline() const;
 };
 
 /// Seconds per stage of one sweep.
