@@ -22,6 +22,8 @@ void CorridorConfig::validate() const {
   require(std::isfinite(time_margin) && time_margin >= 0.0 && time_margin <= 1.0, "time_margin", "must be in [0, 1] s");
   require(std::isfinite(stitch_gate) && stitch_gate >= 0.0, "stitch_gate", "must be >= 0 m");
   require(std::isfinite(stitch_displacement) && stitch_displacement >= 0.0, "stitch_displacement", "must be >= 0 m");
+  require(std::isfinite(stitch_velocity_window) && stitch_velocity_window >= 0.0, "stitch_velocity_window",
+          "must be >= 0 s");
 }
 
 std::vector<ObjectCorridor> stitch_corridors(std::span<const ObjectCorridor> corridors, const CorridorConfig& config) {
@@ -39,47 +41,73 @@ std::vector<ObjectCorridor> stitch_corridors(std::span<const ObjectCorridor> cor
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return corridors[a].points.front().t < corridors[b].points.front().t;
   });
-  // Every admissible (earlier P, later C) pair with its distance, then the nearest pairs first,
-  // each corridor with at most one successor and one predecessor.
+  // The corridors are linked in order of their start times; those that start together (one
+  // sweep) compete for the predecessors nearest first. Each corridor has at most one successor
+  // and one predecessor, so when C is linked, the chain that ends in its candidate P is final.
+  const std::size_t none = corridors.size();
+  std::vector<std::size_t> next(corridors.size(), none);
+  std::vector<std::size_t> prev(corridors.size(), none);
+  std::vector<std::size_t> by_end = order;  // candidates P by end time
+  const auto end_t = [&](std::size_t i) { return corridors[i].points.back().t; };
+  std::sort(by_end.begin(), by_end.end(), [&](std::size_t a, std::size_t b) { return end_t(a) < end_t(b); });
+  // Where the chain that ends in P heads: its mean velocity from the last point at least
+  // stitch_velocity_window before P's end (or its first point) to P's end; with a window of 0,
+  // P's last segment. A single point without predecessor stands.
+  const auto heading = [&](std::size_t p) -> Vec3 {
+    const CorridorPoint& end = corridors[p].points.back();
+    const CorridorPoint* from = nullptr;
+    if (config.stitch_velocity_window <= 0.0) {
+      if (corridors[p].points.size() >= 2) from = &corridors[p].points[corridors[p].points.size() - 2];
+    } else {
+      for (std::size_t q = p; q != none && !from; q = prev[q]) {
+        const auto& pts = corridors[q].points;
+        for (auto it = pts.rbegin(); it != pts.rend(); ++it) {
+          if (it->t <= end.t - config.stitch_velocity_window) {
+            from = &*it;
+            break;
+          }
+        }
+        if (!from && prev[q] == none && &pts.front() != &end) from = &pts.front();
+      }
+    }
+    if (!from || !(end.t > from->t)) return Vec3::Zero();
+    return (end.T_world_obj.translation() - from->T_world_obj.translation()) / (end.t - from->t);
+  };
   struct Link {
     double d;
     std::size_t p, c;
   };
   std::vector<Link> links;
-  std::vector<std::size_t> by_end = order;  // candidates P by end time
-  const auto end_t = [&](std::size_t i) { return corridors[i].points.back().t; };
-  std::sort(by_end.begin(), by_end.end(), [&](std::size_t a, std::size_t b) { return end_t(a) < end_t(b); });
-  for (const std::size_t c : order) {
-    const CorridorPoint& first = corridors[c].points.front();
-    auto it = std::lower_bound(by_end.begin(), by_end.end(), first.t - config.max_gap,
-                               [&](std::size_t i, double t) { return end_t(i) < t; });
-    for (; it != by_end.end() && end_t(*it) < first.t; ++it) {
-      const std::size_t p = *it;
-      const ObjectCorridor& P = corridors[p];
-      if (p == c || P.cls != corridors[c].cls) continue;
-      const CorridorPoint& end = P.points.back();
-      const double dt = first.t - end.t;
-      if (!(dt > 0.0) || dt > config.max_gap) continue;
-      Vec3 v = Vec3::Zero();
-      if (P.points.size() >= 2) {
-        const CorridorPoint& before = P.points[P.points.size() - 2];
-        if (end.t > before.t) v = (end.T_world_obj.translation() - before.T_world_obj.translation()) / (end.t - before.t);
+  for (std::size_t b = 0; b < order.size();) {
+    std::size_t e = b + 1;
+    const double t0 = corridors[order[b]].points.front().t;
+    while (e < order.size() && corridors[order[e]].points.front().t <= t0 + 1e-9) ++e;
+    links.clear();
+    for (std::size_t k = b; k < e; ++k) {
+      const std::size_t c = order[k];
+      const CorridorPoint& first = corridors[c].points.front();
+      auto it = std::lower_bound(by_end.begin(), by_end.end(), first.t - config.max_gap,
+                                 [&](std::size_t i, double t) { return end_t(i) < t; });
+      for (; it != by_end.end() && end_t(*it) < first.t; ++it) {
+        const std::size_t p = *it;
+        if (p == c || next[p] != none || corridors[p].cls != corridors[c].cls) continue;
+        const CorridorPoint& end = corridors[p].points.back();
+        const double dt = first.t - end.t;
+        if (!(dt > 0.0) || dt > config.max_gap) continue;
+        const double d = (end.T_world_obj.translation() + heading(p) * dt - first.T_world_obj.translation()).head<2>().norm();
+        if (d <= config.stitch_gate) links.push_back({d, p, c});
       }
-      const double d = (end.T_world_obj.translation() + v * dt - first.T_world_obj.translation()).head<2>().norm();
-      if (d <= config.stitch_gate) links.push_back({d, p, c});
     }
-  }
-  std::sort(links.begin(), links.end(), [](const Link& a, const Link& b) { return a.d < b.d; });
-  const std::size_t none = corridors.size();
-  std::vector<std::size_t> next(corridors.size(), none);
-  std::vector<bool> has_prev(corridors.size(), false);
-  for (const Link& l : links) {
-    if (next[l.p] != none || has_prev[l.c]) continue;
-    next[l.p] = l.c;
-    has_prev[l.c] = true;
+    std::sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.d < y.d; });
+    for (const Link& l : links) {
+      if (next[l.p] != none || prev[l.c] != none) continue;
+      next[l.p] = l.c;
+      prev[l.c] = l.p;
+    }
+    b = e;
   }
   for (const std::size_t head : order) {
-    if (has_prev[head]) continue;
+    if (prev[head] != none) continue;
     ObjectCorridor joined = corridors[head];
     for (std::size_t c = next[head]; c != none; c = next[c]) {
       joined.points.insert(joined.points.end(), corridors[c].points.begin(), corridors[c].points.end());

@@ -300,8 +300,8 @@ TEST(StitchCorridors, JoinsTheTrackletsOfAnIntermittentlySeenMovingObject) {
   CorridorConfig cfg;  // stitch_gate 2 m, stitch_displacement 3 m, max_gap 1 s, k 3, moving 0.5 m/s
   // A truck at 2 m/s seen now and then: three tracklets, none with moving updates. The second
   // starts 0.5 s after the first ends, 1.0 m further on: the first's end segment (2 m/s)
-  // predicts exactly that. The third starts 0.3 s after the second's single point, which
-  // predicts no motion: 0.6 m off, within the gate.
+  // predicts exactly that. The third starts 0.3 s after the second's single point; the chain
+  // of the first two heads on at 2 m/s (1.2 m in 0.6 s), which predicts the third's start.
   const std::vector<ObjectCorridor> in = {tracklet(1, {{0.0, 0.0}, {0.1, 0.2}}),
                                           tracklet(2, {{0.6, 1.2}}),
                                           tracklet(3, {{0.9, 1.8}, {1.0, 2.0}, {1.8, 3.6}}, 1)};
@@ -318,6 +318,29 @@ TEST(StitchCorridors, JoinsTheTrackletsOfAnIntermittentlySeenMovingObject) {
   // Off: the input as it is.
   cfg.stitch_gate = 0.0;
   EXPECT_EQ(stitch_corridors(in, cfg).size(), 3u);
+}
+
+TEST(StitchCorridors, ASinglePointHeadsOnAtItsChainsVelocity) {
+  CorridorConfig cfg;  // stitch_gate 2 m, max_gap 1 s, stitch_velocity_window 1 s
+  // A truck at 5 m/s: a two-point tracklet, then single detections 0.5 s apart. The second
+  // single point is 2.5 m beyond the first: standing, the first would miss it by 2.5 m (> the
+  // gate); heading on at the chain's 5 m/s (0 -> 3 m in 0.6 s) it is met exactly.
+  const std::vector<ObjectCorridor> in = {tracklet(1, {{0.0, 0.0}, {0.1, 0.5}}), tracklet(2, {{0.6, 3.0}}),
+                                          tracklet(3, {{1.1, 5.5}}), tracklet(4, {{1.6, 8.0}})};
+  auto out = stitch_corridors(in, cfg);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].points.size(), 5u);
+  EXPECT_EQ(out[0].moving_updates, cfg.k_steps + 1);  // 8 m in 1.6 s
+  // With the window 1 s, the heading at the fourth comes from the chain's point at or before
+  // t = 0.1 s (x 0.5): (5.5 - 0.5) / 1.0 = 5 m/s. A 0 s window uses a corridor's own last
+  // segment: the first joins the second (its segment is 5 m/s), the single points stand.
+  cfg.stitch_velocity_window = 0.0;
+  out = stitch_corridors(in, cfg);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].points.size(), 3u);
+  // A negative window is a ConfigError.
+  cfg.stitch_velocity_window = -0.1;
+  EXPECT_THROW(cfg.validate(), ConfigError);
 }
 
 TEST(StitchCorridors, KeepsApartWhatCannotBeOneObject) {

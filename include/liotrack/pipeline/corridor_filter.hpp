@@ -61,6 +61,9 @@ struct CorridorConfig {
   /// m: a joined corridor whose first and last centres are this far apart, at a mean
   /// speed above moving_speed, is dynamic even if its tracks never were.
   double stitch_displacement = 3.0;
+  /// s: where a corridor heads, for stitching, is its chain's mean velocity over this long
+  /// before its end (its earlier parts included; 0 = its own last segment).
+  double stitch_velocity_window = 1.0;
 
   template <class V>
   void fields(V& v) {
@@ -80,6 +83,7 @@ struct CorridorConfig {
     v("registration_all_tracks", registration_all_tracks, "online: registration leaves out every tracked box, moving or not");
     v("stitch_gate", stitch_gate, "m, map: distance within which consecutive corridors are joined (0 = off)");
     v("stitch_displacement", stitch_displacement, "m, map: net travel that makes a joined corridor dynamic");
+    v("stitch_velocity_window", stitch_velocity_window, "s, map: a corridor's heading is its chain's mean velocity over this span");
   }
   void validate() const;
 };
@@ -106,10 +110,12 @@ struct ObjectCorridor {
 /// known at the time). A track that is detected only now and then dies as a tentative
 /// track at its first miss and is born again under a new id, so none of its short corridors
 /// ever counts as moving. A corridor P may precede a corridor C when P ends before C begins, at
-/// most max_gap earlier, both of the same class, and P's end (moved on at the velocity of its
-/// last segment; standing for a single point) lies within stitch_gate of C's first centre in
-/// the ground plane. Such pairs are joined nearest first, each corridor with at most one
-/// predecessor and one successor. A joined corridor carries the id of its first part, every
+/// most max_gap earlier, both of the same class, and P's end, moved on at P's heading, lies
+/// within stitch_gate of C's first centre in the ground plane. P's heading is the mean velocity
+/// of the chain that ends in P (P and the corridors already joined before it) over its last
+/// stitch_velocity_window seconds; a single point without predecessor stands. The corridors
+/// are linked in order of their start times, those that start at the same time nearest
+/// first; each corridor has at most one predecessor and one successor. A joined corridor carries the id of its first part, every
 /// point in time order and the sum of the moving updates; when its first and last centres lie at least stitch_displacement apart and its
 /// mean speed between them exceeds moving_speed, it gets at least k_steps + 1 (dynamic).
 /// Corridors without a partner are returned as they are. stitch_gate 0 returns the input.
