@@ -210,7 +210,8 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   // map.pcd: the static map (every accumulated point that no corridor removed); without the
   // labelled map (map.enabled false), the odometry's local map.
   const bool have_map = !lt_result.map.empty();
-  const PointCloud map = have_map ? lt_result.static_map : lio_track.odometry().map_cloud();
+  PointCloud odometry_map = have_map ? PointCloud{} : lio_track.odometry().map_cloud();
+  const PointCloud& map = have_map ? lt_result.static_map : odometry_map;
   write_pcd(opts.out / "map.pcd", map);
   if (have_map && !lt_result.removed_points.empty()) write_pcd(opts.out / "removed_points.pcd", lt_result.removed_points);
 #ifdef LIOTRACK_HAVE_ROSBAG
@@ -242,8 +243,6 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   rep.version = LIOTRACK_VERSION " (" LIOTRACK_GIT_DESCRIBE ")";
   rep.trajectory.estimate = out.estimate;
   if (have_map) {
-    rep.map.before = lt_result.map;
-    rep.map.after = lt_result.static_map;
     // Map cleaning (seed 000, Sec. III-C) against the data set's point labels.
     // Only the filters that ran (a mode that is off would read as "nothing removed").
     const LioTrackConfig& lc = lio_track.config();
@@ -258,8 +257,11 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
       flatten(map_cleaning(lt_result, CleaningMode::Both), "map_cleaning.both", m);
       flatten(map_cleaning(lt_result, CleaningMode::Both), "", rep.map.metrics);
     }
+    // The clouds move into the report (lt_result is not used below): no copies of the map.
+    rep.map.before = std::move(lt_result.map);
+    rep.map.after = std::move(lt_result.static_map);
   } else {
-    rep.map.before = map;
+    rep.map.before = std::move(odometry_map);
   }
   m.push_back({"objects_per_sweep.mean", mean(objects_per_frame)});
   m.push_back({"coupled_per_sweep.mean", mean(coupled_per_frame)});

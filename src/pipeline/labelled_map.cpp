@@ -87,4 +87,16 @@ void LabelledMap::mark_removed_online(std::size_t begin, std::span<const std::ui
   }
 }
 
+void LabelledMap::release(PointCloud& cloud, std::vector<double>& times, std::vector<std::uint8_t>& removed_online) {
+  cloud = std::move(cloud_);
+  times = std::move(times_);
+  removed_online = std::move(removed_online_);
+  cloud_ = PointCloud{};
+  times_.clear();
+  removed_online_.clear();
+  frames_.clear();
+  frames_.shrink_to_fit();
+  grid_ = std::make_unique<Grid>();
+}
+
 }  // namespace liotrack

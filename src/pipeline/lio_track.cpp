@@ -378,19 +378,24 @@ struct LioTrack::Impl {
     check_pending(std::nullopt);
     r.corridors.clear();
     for (const auto& [id, c] : corridors) r.corridors.push_back(c);
-    r.map = map.cloud();
-    r.map_times = map.times();
-    r.removed_online = map.removed_online();
+    // The map moves into the result (it can hold millions of points; finish runs once).
+    map.release(r.map, r.map_times, r.removed_online);
     r.removed_offline.clear();
     if (cfg.corridors_offline()) {
-      r.removed_offline = map_corridor.filter_map(map.cloud().points, map.times(), stitch_corridors(r.corridors, cfg.corridor));
+      r.removed_offline = map_corridor.filter_map(r.map.points, r.map_times, stitch_corridors(r.corridors, cfg.corridor));
     }
     r.removed_free_space.clear();
     if (cfg.free_space_offline() && !views.empty()) {
-      r.removed_free_space = free_space_removal(map.cloud().points, map.times(), views, cfg.free_space, r.removed_offline);
+      // The online check's ground grid holds every map point by now (the same heights as one
+      // built at once: GroundHeightGrid's test); without it, one is built here.
+      r.removed_free_space = ground ? free_space_removal(r.map.points, r.map_times, views, *ground, cfg.free_space, r.removed_offline)
+                                    : free_space_removal(r.map.points, r.map_times, views, cfg.free_space, r.removed_offline);
       if (r.removed_offline.empty()) r.removed_offline.assign(r.map.size(), 0);
       for (std::size_t i = 0; i < r.map.size(); ++i) r.removed_offline[i] |= r.removed_free_space[i];
     }
+    views.clear();
+    views.shrink_to_fit();
+    ground.reset();
     std::vector<std::size_t> kept;
     std::vector<std::size_t> removed;
     for (std::size_t i = 0; i < r.map.size(); ++i) {

@@ -90,6 +90,33 @@ TEST(LabelledMap, MarkRemovedOnlineSetsFlagsInARangeAndNeverClearsThem) {
   EXPECT_THROW(map.mark_removed_online(6, {}), std::out_of_range);
 }
 
+TEST(LabelledMap, ReleaseMovesTheContentsOutAndStartsAfresh) {
+  LabelledMapConfig cfg;
+  cfg.voxel = 1.0;
+  cfg.max_points_per_voxel = 1;
+  LabelledMap map(cfg);
+  PointCloud sweep;
+  sweep.points = {Vec3(2.5, 0.5, 0.5), Vec3(3.5, 0.5, 0.5)};
+  sweep.label = {4, 0};
+  map.insert(sweep, {1, 0}, SE3(), 1.0, 0);
+  PointCloud cloud;
+  std::vector<double> times;
+  std::vector<std::uint8_t> removed;
+  map.release(cloud, times, removed);
+  ASSERT_EQ(cloud.size(), 2u);
+  EXPECT_EQ(cloud.label, (std::vector<std::int32_t>{4, 0}));
+  EXPECT_EQ(times, (std::vector<double>{1.0, 1.0}));
+  EXPECT_EQ(removed, (std::vector<std::uint8_t>{1, 0}));
+  EXPECT_EQ(map.size(), 0u);
+  EXPECT_TRUE(map.times().empty());
+  EXPECT_TRUE(map.removed_online().empty());
+  EXPECT_TRUE(map.frames().empty());
+  // The voxel counts start afresh: the same sweep fills the same voxels again.
+  map.insert(sweep, {}, SE3(), 2.0, 1);
+  EXPECT_EQ(map.size(), 2u);
+  EXPECT_EQ(map.frames(), (std::vector<std::uint32_t>{1, 1}));
+}
+
 TEST(LabelledMapConfig, RejectsBadValues) {
   LabelledMapConfig c;
   c.voxel = 0.0;

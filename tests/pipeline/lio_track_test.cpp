@@ -276,7 +276,13 @@ TEST(LioTrack, RejectsBadConfigAndRunsWithoutDetections) {
       EXPECT_EQ(s.num_removed_online, 0u);
     }
     LioTrackResult r;
+    const std::size_t map_size = lt.map().size();
+    ASSERT_GT(map_size, 0u);
     lt.finish(r);
+    // The labelled map moved into the result.
+    EXPECT_EQ(r.map.size(), map_size);
+    EXPECT_EQ(r.map_times.size(), map_size);
+    EXPECT_EQ(lt.map().size(), 0u);
     if (!free_space) {
       EXPECT_TRUE(r.removed_points.empty());
       EXPECT_EQ(r.static_map.size(), r.map.size());

@@ -64,6 +64,10 @@ class LabelledMap {
   [[nodiscard]] const std::vector<std::uint8_t>& removed_online() const { return removed_online_; }
   [[nodiscard]] std::size_t size() const { return cloud_.size(); }
 
+  /// Moves the points, their capture times and online flags out (no copy of a map that may
+  /// hold millions of points); the map is empty afterwards and can be filled again.
+  void release(PointCloud& cloud, std::vector<double>& times, std::vector<std::uint8_t>& removed_online);
+
  private:
   LabelledMapConfig config_;
   PointCloud cloud_;

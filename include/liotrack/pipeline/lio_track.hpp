@@ -128,7 +128,8 @@ class LioTrack {
   /// One sweep; frames in time order (skips and errors as LioOdometry::process).
   LioTrackStep process(const Frame& frame);
   /// Offline corridor filter over the accumulated map; the map, flags, static map and removed
-  /// points. Call once after the last frame.
+  /// points. Call once after the last frame: the labelled map moves into the result, so map()
+  /// is empty afterwards.
   void finish(LioTrackResult& result);
 
   [[nodiscard]] const LioOdometry& odometry() const;
