@@ -104,10 +104,17 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
   // Ground truth, moved into the estimate's world (first pose).
   Trajectory gt;
   std::vector<std::vector<Object3D>> gt_objects;
+  std::vector<double> gt_stamps;
+  std::vector<std::map<int, Vec3>> gt_centres;  // per frame: id -> world centre
   for (std::size_t i = 0; i < data.size(); ++i) {
     const Frame f = data.frame(i);
     if (f.T_world_lidar_gt) gt.push_back(f.stamp, *f.T_world_lidar_gt);
     gt_objects.push_back(f.objects_gt);
+    gt_stamps.push_back(f.stamp);
+    auto& c = gt_centres.emplace_back();
+    if (f.T_world_lidar_gt) {
+      for (const auto& o : f.objects_gt) c[o.id] = *f.T_world_lidar_gt * o.box.center;
+    }
   }
   ApeConfig ac;
   ac.alignment = Alignment::SE3;
@@ -231,6 +238,75 @@ Row evaluate(const Dataset& data, const LioTrackConfig& cfg, const std::string& 
                   knowable, knowable ? static_cast<double>(knowable_removed) / static_cast<double>(knowable) : 0.0,
                   before_motion,
                   before_motion ? static_cast<double>(before_motion_removed) / static_cast<double>(before_motion) : 0.0);
+      // The knowable online misses: what the offline filters did with them, whether their object
+      // moved at the time (ground-truth centre speed over +-1 frame > 0.5 m/s), range at capture.
+      std::array<std::size_t, 3> fate{};    // removed offline by the corridors, by free space, kept
+      std::array<std::size_t, 2> motion{};  // moving, standing
+      std::array<std::size_t, 3> range{};   // < 20, < 40, >= 40 m
+      std::map<int, std::size_t> by_label;
+      // LIOTRACK_MISS_CSV=file: label, t, range, moving, fate (0 corridors, 1 free space, 2 kept), speed.
+      std::FILE* miss_csv = std::getenv("LIOTRACK_MISS_CSV") ? std::fopen(std::getenv("LIOTRACK_MISS_CSV"), "w") : nullptr;
+      for (std::size_t i = 0; i < r.map.size(); ++i) {
+        if (r.map.label[i] <= kStaticLabel || r.removed_online[i]) continue;
+        const auto m = moved_at.find(r.map.label[i]);
+        if (m == moved_at.end() || m->second > r.map_times[i] + latency) continue;
+        ++fate[!r.removed_offline[i] ? 2 : (!r.removed_free_space.empty() && r.removed_free_space[i]) ? 1 : 0];
+        ++by_label[r.map.label[i]];
+        const double t = r.map_times[i];
+        const std::size_t k = static_cast<std::size_t>(
+            std::max<std::ptrdiff_t>(0, std::upper_bound(gt_stamps.begin(), gt_stamps.end(), t) - gt_stamps.begin() - 1));
+        const auto centre = [&](std::size_t j) -> std::optional<Vec3> {
+          const auto it = gt_centres[j].find(r.map.label[i]);
+          if (it == gt_centres[j].end()) return std::nullopt;
+          return it->second;
+        };
+        const std::size_t a = k > 0 ? k - 1 : k;
+        const std::size_t b = std::min(k + 1, gt_stamps.size() - 1);
+        const auto ca = centre(a);
+        const auto cb = centre(b);
+        const double dt = gt_stamps[b] - gt_stamps[a];
+        const bool moving = ca && cb && dt > 0 && (*cb - *ca).norm() / dt > 0.5;
+        ++motion[moving ? 0 : 1];
+        const auto T = r.trajectory.at(t);
+        const double rg = T ? (r.map.points[i] - T->translation()).norm() : 0.0;
+        ++range[rg < 20 ? 0 : rg < 40 ? 1 : 2];
+        if (miss_csv) {
+          std::fprintf(miss_csv, "%d,%.3f,%.2f,%d,%d,%.3f\n", r.map.label[i], t, rg, moving ? 1 : 0,
+                       !r.removed_offline[i] ? 2 : (!r.removed_free_space.empty() && r.removed_free_space[i]) ? 1 : 0,
+                       ca && cb && dt > 0 ? (*cb - *ca).norm() / dt : -1.0);
+        }
+      }
+      if (miss_csv) std::fclose(miss_csv);
+      // LIOTRACK_CORRIDOR_CSV=file: id, moving updates, t, world x, y, yaw, length (every corridor
+      // point), then gt rows: -label, 0, t, x, y (ground-truth centres of the dynamic labels).
+      if (const char* path = std::getenv("LIOTRACK_CORRIDOR_CSV")) {
+        if (std::FILE* out = std::fopen(path, "w")) {
+          for (const ObjectCorridor& c : r.corridors) {
+            for (const CorridorPoint& p : c.points) {
+              const Vec3 x = p.T_world_obj.translation();
+              const Mat3 R = p.T_world_obj.rotation();
+              std::fprintf(out, "%d,%d,%.3f,%.2f,%.2f,%.3f,%.2f\n", c.id, c.moving_updates, p.t, x.x(), x.y(),
+                           std::atan2(R(1, 0), R(0, 0)), p.box.size.x());
+            }
+          }
+          for (std::size_t j = 0; j < gt_stamps.size(); ++j) {
+            const auto T_est = r.trajectory.at(gt_stamps[j]);
+            const auto T_gt = gt.at(gt_stamps[j]);
+            if (!T_est || !T_gt) continue;
+            for (const auto& [id, x_gt] : gt_centres[j]) {
+              const Vec3 x = *T_est * (T_gt->inverse() * x_gt);  // in the estimate's world
+              std::fprintf(out, "%d,0,%.3f,%.2f,%.2f,0,0\n", -id, gt_stamps[j], x.x(), x.y());
+            }
+          }
+          std::fclose(out);
+        }
+      }
+      std::printf("online misses (knowable): offline corridors %zu, offline free space %zu, kept %zu; object moving %zu, "
+                  "standing %zu; range <20 %zu, <40 %zu, >=40 %zu\n",
+                  fate[0], fate[1], fate[2], motion[0], motion[1], range[0], range[1], range[2]);
+      for (const auto& [label, n] : by_label) {
+        if (n >= 200) std::printf("  online misses label %d: %zu\n", label, n);
+      }
     }
     // Missed dynamic points (offline): how far outside the nearest dynamic corridor box at their time.
     {
