@@ -229,7 +229,11 @@ async function main() {
     }
     check(changed > 0.02 * before.width * before.height,
       `dragging and scrolling moves the camera (${(100 * changed / (before.width * before.height)).toFixed(1)} % of pixels changed)`);
-    await page.evaluate(() => window.liotrackViewer.setLayer('ids', false));
+    // The label renderer hides the elements when it draws, on the next animation frame.
+    await page.evaluate(() => {
+      window.liotrackViewer.setLayer('ids', false);
+      return new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));
+    });
     const hiddenLabels = await page.$$eval('.lv-id', (l) => l.filter((e) => getComputedStyle(e).display !== 'none').length);
     check(hiddenLabels === 0, `the ids layer hides the labels (${hiddenLabels} left)`);
     await page.evaluate(() => window.liotrackViewer.setLayer('ids', true));
