@@ -21,7 +21,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 struct Stream {
   std::vector<std::vector<Object3D>> detections;

@@ -3,7 +3,10 @@
 # Warnings on per target; errors when LIOTRACK_WERROR is on (the scripts and CI set it).
 function(liotrack_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic
-                         $<$<BOOL:${LIOTRACK_WERROR}>:-Werror>)
+                         $<$<BOOL:${LIOTRACK_WERROR}>:-Werror>
+                         # In a unity build every .cpp is an included file, and GCC then flags a
+                         # pimpl Impl whose members use the file's anonymous namespace.
+                         $<$<BOOL:$<TARGET_PROPERTY:UNITY_BUILD>>:-Wno-subobject-linkage>)
 endfunction()
 
 # liotrack_add_module(<name> DEPS <public targets...> PRIVATE_DEPS <targets...>)

@@ -2,6 +2,8 @@
 # Configures (first time only) and builds liotrack in Release into build/.
 # Warnings are errors, as in CI. Extra arguments go to the first cmake configure.
 # LIOTRACK_BUILD_TARGETS="a b" builds only those targets (default: everything).
+# A unity build (8 files a batch: 0.57x the compile time, docs/benchmarks.md) unless
+# LIOTRACK_UNITY=0; it applies when the build folder is first configured.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir="${LIOTRACK_BUILD_DIR:-build}"
@@ -9,7 +11,10 @@ if [ ! -f "$build_dir/build.ninja" ]; then
   mkdir -p "$build_dir"
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  unity=ON
+  if [ "${LIOTRACK_UNITY:-1}" = 0 ]; then unity=OFF; fi
   cmake -S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLIOTRACK_WERROR=ON \
+    -DCMAKE_UNITY_BUILD="$unity" -DCMAKE_UNITY_BUILD_BATCH_SIZE=8 \
     "${launcher[@]}" "$@" >"$build_dir/configure.log" 2>&1 || {
       cat "$build_dir/configure.log" >&2; exit 1; }
 fi

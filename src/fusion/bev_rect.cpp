@@ -11,7 +11,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 void check_prior(const std::vector<double>& p, const char* field) {
   require(p.size() == 2, field, "needs {length, width}");

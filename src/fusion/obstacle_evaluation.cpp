@@ -15,7 +15,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Linear interpolation between the order statistics (numpy's default quantile).
 double quantile(std::vector<double> v, double q) {

@@ -12,7 +12,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 double iou(const Box2& a, const Box2& b) {
   const Box2 i{std::max(a.x1, b.x1), std::max(a.y1, b.y1), std::min(a.x2, b.x2), std::min(a.y2, b.y2)};

@@ -9,7 +9,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 bool nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 

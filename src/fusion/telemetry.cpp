@@ -13,7 +13,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Unit vector of a vessel direction letter in the vessel frame (x forward, y right, z down).
 std::optional<Vec3> direction(char c) {

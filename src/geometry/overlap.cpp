@@ -100,7 +100,7 @@ std::size_t monotone_chain(Pts& pts, std::size_t n, Hull& hull) {
   return k > 1 ? k - 1 : k;  // the last point repeats the first
 }
 
-void check_box(const Box3& b, const char* where) {
+void check_overlap_box(const Box3& b, const char* where) {
   if (!b.center.allFinite() || !b.size.allFinite() || !std::isfinite(b.yaw)) {
     throw std::invalid_argument(std::string(where) + ": box has a non-finite value");
   }
@@ -181,24 +181,24 @@ std::array<Vec2, 4> footprint(const Box3& box) {
 }
 
 double iou_bev(const Box3& a, const Box3& b) {
-  check_box(a, "iou_bev");
-  check_box(b, "iou_bev");
+  check_overlap_box(a, "iou_bev");
+  check_overlap_box(b, "iou_bev");
   const double inter = footprint_intersection(a, b);
   const double uni = a.size.x() * a.size.y() + b.size.x() * b.size.y() - inter;
   return uni > 0.0 ? inter / uni : 0.0;
 }
 
 double giou_bev(const Box3& a, const Box3& b) {
-  check_box(a, "giou_bev");
-  check_box(b, "giou_bev");
+  check_overlap_box(a, "giou_bev");
+  check_overlap_box(b, "giou_bev");
   const double inter = footprint_intersection(a, b);
   const double uni = a.size.x() * a.size.y() + b.size.x() * b.size.y() - inter;
   return giou_from(inter, uni, hull_area(a, b));
 }
 
 double iou_3d(const Box3& a, const Box3& b) {
-  check_box(a, "iou_3d");
-  check_box(b, "iou_3d");
+  check_overlap_box(a, "iou_3d");
+  check_overlap_box(b, "iou_3d");
   const double dz = z_overlap(a, b);
   const double inter = dz > 0.0 ? footprint_intersection(a, b) * dz : 0.0;
   const double uni = a.volume() + b.volume() - inter;
@@ -206,8 +206,8 @@ double iou_3d(const Box3& a, const Box3& b) {
 }
 
 double giou_3d(const Box3& a, const Box3& b) {
-  check_box(a, "giou_3d");
-  check_box(b, "giou_3d");
+  check_overlap_box(a, "giou_3d");
+  check_overlap_box(b, "giou_3d");
   const double dz = z_overlap(a, b);
   const double inter = dz > 0.0 ? footprint_intersection(a, b) * dz : 0.0;
   const double uni = a.volume() + b.volume() - inter;

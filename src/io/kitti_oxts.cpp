@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::size_t kReal = 25;
 constexpr std::size_t kFields = 30;
-constexpr const char* kNames[kFields] = {
+constexpr const char* kOxtsNames[kFields] = {
     "lat", "lon", "alt", "roll", "pitch", "yaw", "vn", "ve", "vf", "vl", "vu", "ax", "ay", "az", "af",
     "al", "au", "wx", "wy", "wz", "wf", "wl", "wu", "pos_accuracy", "vel_accuracy", "navstat", "numsats",
     "posmode", "velmode", "orimode"};
@@ -31,13 +31,13 @@ OxtsPacket parse_packet(std::string_view line, const std::string& path, std::siz
   }
   const io_detail::Where at{path, line_no};
   double v[kReal];
-  for (std::size_t i = 0; i < kReal; ++i) v[i] = io_detail::parse_double(t[i], at, kNames[i]);
+  for (std::size_t i = 0; i < kReal; ++i) v[i] = io_detail::parse_double(t[i], at, kOxtsNames[i]);
   int s[5];
   for (std::size_t i = 0; i < 5; ++i) {
     // Status fields are integers, sometimes written as "4.0"; anything with a fraction is wrong.
-    const double d = io_detail::parse_double(t[kReal + i], at, kNames[kReal + i]);
+    const double d = io_detail::parse_double(t[kReal + i], at, kOxtsNames[kReal + i]);
     if (d != std::floor(d) || std::abs(d) > 1e9) {
-      throw InputError(path, line_no, "field '" + std::string(kNames[kReal + i]) + "': '" +
+      throw InputError(path, line_no, "field '" + std::string(kOxtsNames[kReal + i]) + "': '" +
                                           std::string(t[kReal + i]) + "' is not an integer");
     }
     s[i] = static_cast<int>(d);

@@ -39,11 +39,11 @@ std::optional<Pixel> RangeImage::pixel(const Vec3& p) const {
   if (!p.allFinite()) return std::nullopt;
   const double xy = std::sqrt(p.x() * p.x() + p.y() * p.y());
   if (xy == 0.0 && p.z() == 0.0) return std::nullopt;
-  constexpr double kDeg = 180.0 / std::numbers::pi;
-  const double el = std::atan2(p.z(), xy) * kDeg;
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  const double el = std::atan2(p.z(), xy) * kDegPerRad;
   if (!(el >= config_.min_elevation && el < config_.max_elevation)) return std::nullopt;
   const double row = std::min(std::floor((el - config_.min_elevation) / config_.elevation_step), rows_ - 1.0);
-  const double az = std::atan2(p.y(), p.x()) * kDeg;
+  const double az = std::atan2(p.y(), p.x()) * kDegPerRad;
   int col = static_cast<int>(std::floor((az + 180.0) / config_.azimuth_step));
   col = ((col % cols_) + cols_) % cols_;  // az = 180 (atan2 of -0 y) wraps to column 0
   return Pixel{static_cast<int>(row), col};

@@ -10,7 +10,7 @@ namespace liotrack {
 namespace {
 
 template <class M>
-Eigen::Map<M> map_as(double* p) {
+Eigen::Map<M> as_map(double* p) {
   return Eigen::Map<M>(p);
 }
 
@@ -54,16 +54,16 @@ bool ObjectMotionFactor::evaluate(const double* const* blocks, double* residuals
   const SE3 A = T_i * SE3::exp(xi * dt_);
   const SE3 E = A.inverse() * T_j;
   const Vec6 r = E.log();
-  map_as<Vec6>(residuals) = w_.asDiagonal() * r;
+  as_map<Vec6>(residuals) = w_.asDiagonal() * r;
   if (!jacobians) return r.allFinite();
   const Mat6 Jr_inv = SE3::right_jacobian_inverse(r);
   const Mat6 W = w_.asDiagonal();
   if (jacobians[0]) {
-    map_as<RowMat6>(jacobians[0]) = -W * Jr_inv * (T_j.inverse() * T_i).adjoint() * decoupled_to_right(T_i);
+    as_map<RowMat6>(jacobians[0]) = -W * Jr_inv * (T_j.inverse() * T_i).adjoint() * decoupled_to_right(T_i);
   }
-  if (jacobians[1]) map_as<RowMat6>(jacobians[1]) = W * Jr_inv * decoupled_to_right(T_j);
+  if (jacobians[1]) as_map<RowMat6>(jacobians[1]) = W * Jr_inv * decoupled_to_right(T_j);
   if (jacobians[2]) {
-    map_as<RowMat6>(jacobians[2]) =
+    as_map<RowMat6>(jacobians[2]) =
         -W * Jr_inv * E.inverse().adjoint() * SE3::right_jacobian(xi * dt_) * dt_;
   }
   return r.allFinite();
@@ -79,9 +79,9 @@ bool ObjectVelocityFactor::evaluate(const double* const* blocks, double* residua
                                     double* const* jacobians) const {
   const Vec6 xi_i = Eigen::Map<const Vec6>(blocks[0]);
   const Vec6 xi_j = Eigen::Map<const Vec6>(blocks[1]);
-  map_as<Vec6>(residuals) = w_.asDiagonal() * (xi_j - xi_i);
-  if (jacobians && jacobians[0]) map_as<RowMat6>(jacobians[0]) = -Mat6(w_.asDiagonal());
-  if (jacobians && jacobians[1]) map_as<RowMat6>(jacobians[1]) = Mat6(w_.asDiagonal());
+  as_map<Vec6>(residuals) = w_.asDiagonal() * (xi_j - xi_i);
+  if (jacobians && jacobians[0]) as_map<RowMat6>(jacobians[0]) = -Mat6(w_.asDiagonal());
+  if (jacobians && jacobians[1]) as_map<RowMat6>(jacobians[1]) = Mat6(w_.asDiagonal());
   return true;
 }
 
@@ -94,8 +94,8 @@ ObjectVelocityPrior::ObjectVelocityPrior(const Vec6& xi0, const Vec6& sigma) : x
 bool ObjectVelocityPrior::evaluate(const double* const* blocks, double* residuals,
                                    double* const* jacobians) const {
   const Vec6 xi = Eigen::Map<const Vec6>(blocks[0]);
-  map_as<Vec6>(residuals) = w_.asDiagonal() * (xi - xi0_);
-  if (jacobians && jacobians[0]) map_as<RowMat6>(jacobians[0]) = Mat6(w_.asDiagonal());
+  as_map<Vec6>(residuals) = w_.asDiagonal() * (xi - xi0_);
+  if (jacobians && jacobians[0]) as_map<RowMat6>(jacobians[0]) = Mat6(w_.asDiagonal());
   return true;
 }
 
@@ -117,16 +117,16 @@ bool ObjectStatePrior::evaluate(const double* const* blocks, double* residuals, 
   const Vec3 dtheta = (T0_.so3().inverse() * T.so3()).log();
   Eigen::Matrix<double, 12, 1> e;
   e << T.translation() - T0_.translation(), dtheta, xi - xi0_;
-  map_as<Eigen::Matrix<double, 12, 1>>(residuals) = W_ * e;
+  as_map<Eigen::Matrix<double, 12, 1>>(residuals) = W_ * e;
   if (!jacobians) return e.allFinite();
   using RowMat12x6 = Eigen::Matrix<double, 12, 6, Eigen::RowMajor>;
   if (jacobians[0]) {
     RowMat12x6 J;
     J.leftCols<3>() = W_.middleCols<3>(0);
     J.rightCols<3>() = W_.middleCols<3>(3) * SO3::right_jacobian_inverse(dtheta);
-    map_as<RowMat12x6>(jacobians[0]) = J;
+    as_map<RowMat12x6>(jacobians[0]) = J;
   }
-  if (jacobians[1]) map_as<RowMat12x6>(jacobians[1]) = W_.rightCols<6>();
+  if (jacobians[1]) as_map<RowMat12x6>(jacobians[1]) = W_.rightCols<6>();
   return e.allFinite();
 }
 

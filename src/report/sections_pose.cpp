@@ -12,7 +12,6 @@ namespace liotrack::report::detail {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<Vec2> xy_of(const Trajectory& t) {
   std::vector<Vec2> xy;

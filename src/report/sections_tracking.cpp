@@ -13,7 +13,6 @@ namespace liotrack::report::detail {
 namespace {
 
 using nlohmann::json;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 struct MinMeanMax {
   double min = kNaN, mean = kNaN, max = kNaN;

@@ -6,10 +6,11 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "liotrack/geometry/types.hpp"
+
 namespace liotrack::report {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 StageStats stats_of(std::string name, std::vector<double> v) {
   StageStats s;

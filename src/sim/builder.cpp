@@ -11,8 +11,6 @@ namespace liotrack::sim_detail {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 Semantic class_semantic(ObjectClass cls) {
   switch (cls) {

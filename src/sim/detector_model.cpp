@@ -7,7 +7,6 @@
 namespace liotrack {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 void DetectorConfig::validate() const {

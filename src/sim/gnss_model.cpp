@@ -9,7 +9,6 @@
 namespace liotrack {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 void GnssConfig::validate() const {

@@ -14,7 +14,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct RayResult {
   Vec3 p = Vec3::Zero();

@@ -9,7 +9,6 @@
 namespace liotrack {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 std::vector<double> uniform_elevations(double lo, double step, int n) {
   std::vector<double> e;

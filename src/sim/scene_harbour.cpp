@@ -11,7 +11,6 @@
 namespace liotrack::sim_detail {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 constexpr double kQuayTop = 1.5;  // m above the water
 }  // namespace
 

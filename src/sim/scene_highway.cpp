@@ -11,7 +11,6 @@
 namespace liotrack::sim_detail {
 
 namespace {
-constexpr double kPi = std::numbers::pi;
 constexpr double kMedian = 1.5;   // m, half width of the median
 constexpr double kLaneW = 3.5;    // m
 double lane_offset(int k) { return kMedian + 0.5 * kLaneW + kLaneW * k; }  // to the right of the centre line

@@ -13,7 +13,6 @@ namespace liotrack::sim_detail {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kLane = 1.6;        // m, lane centre from the road centre line (right-hand traffic)
 constexpr double kTurnRadius = 10.0; // m, centre-line radius at corners
 constexpr double kCycle = 3.1;       // m, cyclists from the centre line

@@ -18,7 +18,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 int occlusion_level(double visible) {
   if (visible >= 0.8) return 0;

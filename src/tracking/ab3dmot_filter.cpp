@@ -11,7 +11,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // AB3DMOT's within_range(): yaw into [-pi, pi).
 double within_range(double a) {

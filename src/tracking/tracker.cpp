@@ -15,7 +15,6 @@ namespace liotrack {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 bool is_ab3dmot(TrackerMethod m) { return m == TrackerMethod::Ab3dmot; }
 // The ESKF update of Eqs. 8-13 (else the state jumps to the detection: "w/o ESKF").

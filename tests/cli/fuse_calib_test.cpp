@@ -19,7 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // A KITTI-like mount: camera z along LiDAR x, camera x along -LiDAR y, camera y along
 // -LiDAR z, turned by a few tenths of a degree and offset by decimetres.

@@ -13,7 +13,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 Vec2 dir(double a) { return {std::cos(a), std::sin(a)}; }
 

@@ -37,14 +37,14 @@ std::vector<Neighbor> brute_force_knn(const std::vector<Pt<Dim>>& pts, const Pt<
 }
 
 template <int Dim>
-std::vector<Neighbor> brute_force_radius(const std::vector<Pt<Dim>>& pts, const Pt<Dim>& q, double r) {
+std::vector<Neighbor> kd_brute_force_radius(const std::vector<Pt<Dim>>& pts, const Pt<Dim>& q, double r) {
   auto all = brute_force_sorted<Dim>(pts, q);
   std::erase_if(all, [&](const Neighbor& n) { return n.squared_distance > r * r; });
   return all;
 }
 
 template <int Dim>
-std::vector<Pt<Dim>> random_points(std::size_t n, double extent) {
+std::vector<Pt<Dim>> kd_random_points(std::size_t n, double extent) {
   std::uniform_real_distribution<double> u(-extent, extent);
   std::vector<Pt<Dim>> pts(n);
   for (auto& p : pts) {
@@ -75,10 +75,10 @@ TYPED_TEST_SUITE(KdTreeTest, Dims);
 TYPED_TEST(KdTreeTest, KnnMatchesBruteForceOnRandomCloud) {
   constexpr int D = TypeParam::value;
   for (std::size_t leaf : {1U, 4U, 12U, 64U}) {
-    const auto pts = random_points<D>(3000, 20.0);
+    const auto pts = kd_random_points<D>(3000, 20.0);
     const KdTree<D> tree(pts, leaf);
     ASSERT_EQ(tree.size(), pts.size());
-    const auto queries = random_points<D>(100, 25.0);
+    const auto queries = kd_random_points<D>(100, 25.0);
     for (const auto& q : queries) {
       for (std::size_t k : {1U, 5U, 20U}) {
         EXPECT_EQ(tree.knn(q, k), brute_force_knn<D>(pts, q, k)) << "k=" << k << " leaf=" << leaf;
@@ -89,13 +89,13 @@ TYPED_TEST(KdTreeTest, KnnMatchesBruteForceOnRandomCloud) {
 
 TYPED_TEST(KdTreeTest, RadiusMatchesBruteForceOnRandomCloud) {
   constexpr int D = TypeParam::value;
-  const auto pts = random_points<D>(3000, 20.0);
+  const auto pts = kd_random_points<D>(3000, 20.0);
   const KdTree<D> tree(pts);
-  const auto queries = random_points<D>(100, 25.0);
+  const auto queries = kd_random_points<D>(100, 25.0);
   std::vector<Neighbor> unsorted;
   for (const auto& q : queries) {
     for (double r : {0.0, 0.5, 2.0, 7.5}) {
-      const auto expected = brute_force_radius<D>(pts, q, r);
+      const auto expected = kd_brute_force_radius<D>(pts, q, r);
       EXPECT_EQ(tree.radius(q, r), expected) << "r=" << r;
       tree.radius(q, r, unsorted, false);
       ASSERT_EQ(unsorted.size(), expected.size());
@@ -116,7 +116,7 @@ TYPED_TEST(KdTreeTest, TiesAndDuplicatesAreOrderedByIndex) {
   for (const auto& q : lattice_with_duplicates<D>()) {
     for (std::size_t k : {1U, 5U, 20U}) EXPECT_EQ(tree.knn(q, k), brute_force_knn<D>(pts, q, k));
     // Lattice spacing 1: radius 1 and sqrt(2) lie exactly on neighbour distances (inclusive).
-    for (double r : {1.0, std::sqrt(2.0)}) EXPECT_EQ(tree.radius(q, r), brute_force_radius<D>(pts, q, r));
+    for (double r : {1.0, std::sqrt(2.0)}) EXPECT_EQ(tree.radius(q, r), kd_brute_force_radius<D>(pts, q, r));
   }
 }
 
@@ -152,14 +152,14 @@ TYPED_TEST(KdTreeTest, EmptyTreeAndSmallTrees) {
 TYPED_TEST(KdTreeTest, NonFinitePointsAreLeftOut) {
   constexpr int D = TypeParam::value;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  auto pts = random_points<D>(200, 5.0);
+  auto pts = kd_random_points<D>(200, 5.0);
   pts[3][0] = nan;
   pts[50][D - 1] = std::numeric_limits<double>::infinity();
   const KdTree<D> tree(pts, 4);
   EXPECT_EQ(tree.size(), 198U);
-  for (const auto& q : random_points<D>(20, 6.0)) {
+  for (const auto& q : kd_random_points<D>(20, 6.0)) {
     EXPECT_EQ(tree.knn(q, 20), brute_force_knn<D>(pts, q, 20));
-    EXPECT_EQ(tree.radius(q, 2.0), brute_force_radius<D>(pts, q, 2.0));
+    EXPECT_EQ(tree.radius(q, 2.0), kd_brute_force_radius<D>(pts, q, 2.0));
   }
   EXPECT_TRUE(tree.knn(Pt<D>::Constant(nan), 3).empty());
   EXPECT_TRUE(tree.radius(Pt<D>::Constant(nan), 1.0).empty());

@@ -13,7 +13,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The two sides of an upright box that face the sensor at the origin, as LiDAR returns: points
 // every 5 cm along the visible sides, at heights `zs` above the ground z0, with Gaussian noise.

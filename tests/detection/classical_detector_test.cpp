@@ -18,7 +18,6 @@ namespace {
 using testing::SceneBox;
 using testing::SyntheticScene;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kGround = -1.73;
 
 Box3 on_ground(double x, double y, double yaw, const Vec3& size) {

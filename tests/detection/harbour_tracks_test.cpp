@@ -22,7 +22,7 @@
 namespace liotrack {
 namespace {
 
-void deskew(const Simulator& sim, Frame& frame) {
+void harbour_deskew(const Simulator& sim, Frame& frame) {
   const SE3 T_stamp_world = sim.T_world_lidar(frame.stamp).inverse();
   for (std::size_t i = 0; i < frame.cloud.size(); ++i) {
     frame.cloud.points[i] = T_stamp_world * sim.T_world_lidar(frame.stamp + frame.cloud.time[i]) * frame.cloud.points[i];
@@ -90,7 +90,7 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, const T
   TrackRun out;
   for (std::size_t f = 0; f < sim.num_frames(); ++f) {
     Frame frame = sim.frame(f);
-    deskew(sim, frame);
+    harbour_deskew(sim, frame);
     const SE3 T_world_lidar = sim.T_world_lidar(frame.stamp);
     const DetectionResult r = detector.detect(frame.cloud, T_world_lidar);
     const TrackerStep step = tracker.update(frame.stamp, r.objects, T_world_lidar);
@@ -188,7 +188,7 @@ TrackRun run_harbour(double duration, const ClassicalDetectorConfig& dc, const T
   return out;
 }
 
-double seconds(double fallback) {
+double harbour_seconds(double fallback) {
   const char* s = std::getenv("LIOTRACK_DETECTION_SIM_SECONDS");
   return s && std::atof(s) > 0.0 ? std::atof(s) : fallback;
 }
@@ -205,7 +205,7 @@ void print(const char* name, const TrackRun& r) {
 // test takes clusters up to 2 m wide (continuation_max_width); with the former 1 m the same
 // run gives 12 false tracks, 321 / 588 moving and 600 / 1182 moored label-frames tracked.
 TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
-  const double duration = seconds(30.0);
+  const double duration = harbour_seconds(30.0);
   const TrackRun r = run_harbour(duration, classical_detector_preset("harbour"), plain_tracker());
   print("preset", r);
   ClassicalDetectorConfig narrow = classical_detector_preset("harbour");
@@ -228,7 +228,7 @@ TEST(DetectionHarbourTracks, PierEdgesBecomeFewerTracks) {
 // The harbour tracker (TrackerConfig::harbour: Boat tracks reported only once seen moving) on
 // the same 300 frames: no pier edge, quay wall or moored boat becomes a track.
 TEST(DetectionHarbourTracks, HarbourTrackerReportsNoStructure) {
-  const TrackRun r = run_harbour(seconds(30.0), classical_detector_preset("harbour"),
+  const TrackRun r = run_harbour(harbour_seconds(30.0), classical_detector_preset("harbour"),
                                  TrackerConfig::harbour(TrackerMethod::LioTrack));
   print("harbour tracker", r);
   EXPECT_GT(r.moving, 500u);
@@ -265,7 +265,7 @@ TEST(DetectionHarbourTracks, SeedsTable) {
   for (const std::size_t seed : {1u, 2u, 3u}) {
     ClassicalDetectorConfig dc = classical_detector_preset("harbour");
     if (const char* e = std::getenv("LIOTRACK_HARBOUR_STATIC")) dc.max_static_fraction = std::atof(e);  // e.g. 0.8
-    const TrackRun r = run_harbour(seconds(60.0), dc, tc, seed);
+    const TrackRun r = run_harbour(harbour_seconds(60.0), dc, tc, seed);
     const std::string name = "seed " + std::to_string(seed);
     print(name.c_str(), r);
   }

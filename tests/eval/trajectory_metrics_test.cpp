@@ -10,7 +10,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 // n poses along x, `spacing` m apart, 0.1 s apart, heading along x.
 Trajectory line(std::size_t n, double spacing = 1.0, double t0 = 0.0) {

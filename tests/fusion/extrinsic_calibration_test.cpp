@@ -12,7 +12,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Correspondences {
   std::vector<Vec3> X;

@@ -13,7 +13,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 Object3D label(int id, ObjectClass cls, const Vec3& c, double yaw = 0.0, const Vec3& v = Vec3::Zero(),
                bool in_image = true) {

@@ -14,7 +14,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(CompleteRect, RearViewOfACarMovesTheCentreAwayByHalfTheHiddenLength) {
   // Sensor at the origin, a car ahead along +x seen from behind: the visible part is its rear,

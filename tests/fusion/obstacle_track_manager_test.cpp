@@ -12,7 +12,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 ObstacleMeasurement meas_at(const Vec2& p, double heading = 0.0, ObjectClass cls = ObjectClass::Car,
                             double length = 4.0, double width = 1.8) {

@@ -14,8 +14,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
 
 // UTM by the Krueger series to third order in n (the textbook formulas, written independently
 // of GeographicLib; sub-millimetre inside a zone).

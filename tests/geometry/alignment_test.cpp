@@ -13,7 +13,6 @@ namespace liotrack {
 namespace {
 
 using liotrack::testing::rng;
-constexpr double kPi = std::numbers::pi;
 
 SE3 random_pose() {
   std::normal_distribution<double> n(0.0, 1.0);

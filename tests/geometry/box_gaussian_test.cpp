@@ -16,7 +16,6 @@ namespace liotrack {
 namespace {
 
 using liotrack::testing::rng;
-constexpr double kPi = std::numbers::pi;
 constexpr BoxCovariance kAll[] = {BoxCovariance::Printed, BoxCovariance::ThreeSigma,
                                   BoxCovariance::Uniform};
 

@@ -12,9 +12,8 @@ namespace liotrack {
 namespace {
 
 using liotrack::testing::rng;
-constexpr double kPi = std::numbers::pi;
 
-Box3 random_box() {
+Box3 random_test_box() {
   std::uniform_real_distribution<double> pos(-20.0, 20.0);
   std::uniform_real_distribution<double> ext(0.3, 6.0);
   std::uniform_real_distribution<double> ang(-kPi, kPi);
@@ -75,7 +74,7 @@ TEST(Box3, CornersHandComputed) {
 
 TEST(Box3, CornersFollowThePose) {
   for (int i = 0; i < 100; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     const auto c = b.corners();
     const SE3 T = b.pose();
     for (int k = 0; k < 8; ++k) {
@@ -92,7 +91,7 @@ TEST(Box3, ContainsMatchesFaceBruteForce) {
   int inside = 0;
   int total = 0;
   for (int i = 0; i < 50; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     Vec3 lo = b.center;
     Vec3 hi = b.center;
     for (const Vec3& c : b.corners()) {
@@ -141,7 +140,7 @@ TEST(Box3, ContainsMarginGrowsAndShrinks) {
 
 TEST(Box3, TransformedRoundTripForUprightTransforms) {
   for (int i = 0; i < 200; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     const SE3 T = random_pose(true);
     const Box3 t = b.transformed(T);
     // The corners move rigidly (same order, since T only turns about z).
@@ -157,7 +156,7 @@ TEST(Box3, TransformedRoundTripForUprightTransforms) {
 
 TEST(Box3, TransformedDropsRollAndPitch) {
   for (int i = 0; i < 200; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     const SE3 T = random_pose(false);
     const Box3 t = b.transformed(T);
     EXPECT_LT((t.center - T * b.center).norm(), 1e-9);
@@ -173,7 +172,7 @@ TEST(Box3, TransformedDropsRollAndPitch) {
 
 TEST(Box3, FromPoseInvertsPose) {
   for (int i = 0; i < 50; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     const Box3 c = Box3::from_pose(b.pose(), b.size);
     EXPECT_LT((c.center - b.center).norm(), 1e-12);
     EXPECT_LT(std::abs(angle_diff(c.yaw, b.yaw)), 1e-12);
@@ -186,7 +185,7 @@ TEST(Box3, FromPoseInvertsPose) {
 
 TEST(Box3, FlippedHasTheSameCorners) {
   for (int i = 0; i < 100; ++i) {
-    const Box3 b = random_box();
+    const Box3 b = random_test_box();
     const Box3 f = b.flipped();
     EXPECT_TRUE(same_corner_set(b.corners(), f.corners(), 1e-9)) << "box " << i;
     EXPECT_NEAR(std::abs(angle_diff(f.yaw, b.yaw)), kPi, 1e-12);

@@ -13,7 +13,6 @@ namespace {
 using liotrack::testing::numeric_jacobian;
 using liotrack::testing::rng;
 
-constexpr double kPi = std::numbers::pi;
 
 // Angles that stress the closed forms: zero, tiny, ordinary, and close to pi.
 Vec3 random_rotation_vector(int i) {

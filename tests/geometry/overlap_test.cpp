@@ -14,7 +14,6 @@ namespace liotrack {
 namespace {
 
 using liotrack::testing::rng;
-constexpr double kPi = std::numbers::pi;
 const double kSqrt2 = std::sqrt(2.0);
 
 double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }

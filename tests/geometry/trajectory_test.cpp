@@ -10,7 +10,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(Trajectory, InterpolatesRotationAndTranslationSeparately) {
   Trajectory tr;

@@ -18,7 +18,6 @@ namespace liotrack {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = std::numbers::pi;
 
 const char* kLabels =
     "0 -1 DontCare -1 -1 -10.000000 219.310000 188.490000 245.500000 218.560000 -1000.000000 -1000.000000 "
@@ -29,7 +28,7 @@ const char* kLabels =
     "3 7 Person_sitting 1 2 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25 0.93\n";
 
 // Ideal calibration: rectified camera x = -LiDAR y, y = -LiDAR z, z = LiDAR x.
-Camera ideal_camera() {
+Camera label_ideal_camera() {
   Camera c;
   c.P << 700, 0, 600, 0, 0, 700, 180, 0, 0, 0, 1, 0;
   Mat3 R;
@@ -63,7 +62,7 @@ TEST(KittiLabel, ParsesEveryColumn) {
   EXPECT_EQ(*p.score, 0.93);
 }
 
-void expect_error(const std::string& line, const std::string& what) {
+void expect_label_error(const std::string& line, const std::string& what) {
   const auto f = testing::write_file(testing::temp_dir() / "bad.txt", std::string(kLabels) + line + "\n");
   try {
     (void)read_kitti_labels(f);
@@ -75,13 +74,13 @@ void expect_error(const std::string& line, const std::string& what) {
 }
 
 TEST(KittiLabel, BadLinesNameLineAndField) {
-  expect_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1", "expected 17 or 18 columns");
-  expect_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1 0.2 0.3", "found 19");
-  expect_error("4 1 Bus 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "unknown object type 'Bus'");
-  expect_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 nan 1 0.1", "field 'y'");
-  expect_error("4 1 Car 0 0 0 1 2 3 4 1 1 x 1 1 1 0.1", "field 'l': 'x' is not a number");
-  expect_error("4 1.5 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "field 'track_id'");
-  expect_error("-4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "negative frame");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1", "expected 17 or 18 columns");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1 0.2 0.3", "found 19");
+  expect_label_error("4 1 Bus 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "unknown object type 'Bus'");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 1 1 nan 1 0.1", "field 'y'");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 x 1 1 1 0.1", "field 'l': 'x' is not a number");
+  expect_label_error("4 1.5 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "field 'track_id'");
+  expect_label_error("-4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "negative frame");
   EXPECT_THROW((void)read_kitti_labels(testing::temp_dir() / "none.txt"), InputError);
 }
 
@@ -89,7 +88,7 @@ TEST(KittiLabel, ConversionByHandWithAnIdealCalibration) {
   // Bottom centre (1, 1.5, 10) with h = 1.5: geometric centre (1, 0.75, 10) in camera-rect, i.e.
   // LiDAR (10, -1, -0.75). rotation_y = 0 heads along camera x = LiDAR -y: yaw = -pi/2;
   // rotation_y = pi/2 heads along camera -z = LiDAR -x: yaw = pi. Both are -rotation_y - pi/2.
-  const Camera cam = ideal_camera();
+  const Camera cam = label_ideal_camera();
   KittiLabel L;
   L.type = ObjectClass::Car;
   L.h = 1.5;
@@ -123,19 +122,19 @@ TEST(KittiLabel, BehindTheCameraHasNoImageBox) {
   o.cls = ObjectClass::Car;
   o.box.center = {-10, 0, 0};
   o.box.size = {4, 1.8, 1.5};
-  const KittiLabel L = object_to_kitti_label(o, ideal_camera());
+  const KittiLabel L = object_to_kitti_label(o, label_ideal_camera());
   EXPECT_EQ(L.bbox.x1, -1.0);
   EXPECT_EQ(L.bbox.y2, -1.0);
 }
 
 TEST(KittiLabel, DontCareKeepsItsImageBoxAndPlaceholders) {
   const auto labels = read_kitti_labels(testing::write_file(testing::temp_dir() / "l.txt", kLabels));
-  const Object3D o = kitti_label_to_object(labels[0], ideal_camera());
+  const Object3D o = kitti_label_to_object(labels[0], label_ideal_camera());
   EXPECT_EQ(o.cls, ObjectClass::DontCare);
   ASSERT_TRUE(o.image_box);
   EXPECT_EQ(o.image_box->x1, 219.31);
   EXPECT_EQ(o.box.size, Vec3::Zero());
-  const KittiLabel back = object_to_kitti_label(o, ideal_camera());
+  const KittiLabel back = object_to_kitti_label(o, label_ideal_camera());
   EXPECT_EQ(back.h, -1000.0);
   EXPECT_EQ(back.location, Vec3(-10, -1, -1));
   EXPECT_EQ(back.rotation_y, -1.0);

@@ -14,7 +14,6 @@ namespace liotrack {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = std::numbers::pi;
 
 // Line 0 of training/oxts/0000.txt.
 const char* kLine0 =
@@ -55,7 +54,7 @@ TEST(Oxts, ParsesAllThirtyFieldsInOrder) {
   EXPECT_EQ(p.orimode, 0);
 }
 
-void expect_error(const std::string& line, const std::string& what) {
+void expect_oxts_error(const std::string& line, const std::string& what) {
   const auto f = testing::write_file(testing::temp_dir() / "bad.txt", std::string(kLine0) + "\n" + line + "\n");
   try {
     (void)read_oxts_tracking(f);
@@ -69,17 +68,17 @@ void expect_error(const std::string& line, const std::string& what) {
 
 TEST(Oxts, MalformedLinesNameLineAndField) {
   const std::string good = kLine0;
-  expect_error(good.substr(0, good.rfind(' ')), "expected 30 OXTS values");
-  expect_error(good + " 7", "found 31");
+  expect_oxts_error(good.substr(0, good.rfind(' ')), "expected 30 OXTS values");
+  expect_oxts_error(good + " 7", "found 31");
   std::string word = good;
   word.replace(word.find("112.83492279053"), 15, "abc");
-  expect_error(word, "field 'alt': 'abc' is not a number");
+  expect_oxts_error(word, "field 'alt': 'abc' is not a number");
   std::string nan = good;
   nan.replace(nan.find("-1.2219096732051"), 16, "nan");
-  expect_error(nan, "field 'yaw'");
+  expect_oxts_error(nan, "field 'yaw'");
   std::string frac = good;
   frac.replace(frac.rfind(" 4 10"), 5, " 4.5 10");
-  expect_error(frac, "field 'navstat': '4.5' is not an integer");
+  expect_oxts_error(frac, "field 'navstat': '4.5' is not an integer");
   EXPECT_THROW((void)read_oxts_tracking(testing::temp_dir() / "none.txt"), InputError);
 }
 

@@ -19,7 +19,6 @@ namespace liotrack {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = std::numbers::pi;
 
 std::string bin_bytes(const std::vector<std::array<float, 4>>& pts) {
   std::string s(pts.size() * 16, '\0');

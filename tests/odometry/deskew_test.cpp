@@ -14,7 +14,6 @@ using testing::AnalyticTrajectory;
 using testing::cast_sweep;
 using testing::LidarModel;
 
-constexpr double kPi = std::numbers::pi;
 
 TEST(Deskew, AzimuthTimesByHand) {
   DeskewConfig cfg;  // clockwise, 0.1 s, forward at the stamp

@@ -12,7 +12,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 // ENU (m) to WGS84 near (lat0, lon0) with the ellipsoid's radii of curvature: second order in
 // the distance, below 1 cm within 300 m.

@@ -19,7 +19,6 @@ using testing::max_jacobian_error;
 using testing::pose_block;
 using testing::vector_block;
 
-constexpr double kPi = std::numbers::pi;
 
 SE3 random_pose(double t_scale, double angle_scale) {
   std::normal_distribution<double> n(0.0, 1.0);

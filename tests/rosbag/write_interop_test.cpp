@@ -18,7 +18,7 @@
 namespace liotrack {
 namespace {
 
-std::string compression_name(const ::testing::TestParamInfo<BagCompression>& p) {
+std::string write_compression_name(const ::testing::TestParamInfo<BagCompression>& p) {
   return p.param == BagCompression::Bz2 ? "bz2" : p.param == BagCompression::Lz4 ? "lz4" : "none";
 }
 
@@ -187,7 +187,7 @@ TEST_P(ConvertRoundTrip, RosbagDatasetReadsTheSourceFramesBack) {
 
 INSTANTIATE_TEST_SUITE_P(Compression, ConvertRoundTrip,
                          ::testing::Values(BagCompression::None, BagCompression::Bz2, BagCompression::Lz4),
-                         compression_name);
+                         write_compression_name);
 
 TEST(WriteInterop, PythonRosbagReadsAConvertedBag) {
   LIOTRACK_REQUIRE_PYTHON_ROSBAG();

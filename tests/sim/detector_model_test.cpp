@@ -13,7 +13,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 DetectorTruth car_at(double x, double y, double yaw, int id) {
   DetectorTruth t;

@@ -12,7 +12,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 SplineTrajectory still(const SE3& T) {
   SplineTrajectory::Sample s;

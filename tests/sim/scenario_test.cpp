@@ -16,7 +16,6 @@
 namespace liotrack {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 
 void expect_no_overlaps(const World& w, double duration) {
   liotrack::testing::expect_no_overlaps(w, 0.013, duration, 0.25);

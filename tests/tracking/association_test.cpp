@@ -16,7 +16,6 @@ namespace {
 using liotrack::testing::numeric_jacobian;
 using liotrack::testing::rng;
 
-constexpr double kPi = std::numbers::pi;
 
 SE3 random_pose(double tilt) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);

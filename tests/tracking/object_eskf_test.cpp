@@ -17,7 +17,6 @@ namespace {
 using liotrack::testing::numeric_jacobian;
 using liotrack::testing::rng;
 
-constexpr double kPi = std::numbers::pi;
 
 Vec3 gaussian3(const Vec3& sigma) {
   std::normal_distribution<double> n(0.0, 1.0);

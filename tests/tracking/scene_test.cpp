@@ -21,7 +21,6 @@ namespace {
 using testing::planar;
 using testing::TruthObject;
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kDt = 0.1;
 constexpr int kFrames = 200;
 

@@ -19,7 +19,6 @@ namespace {
 using liotrack::testing::planar;
 using liotrack::testing::rng;
 
-constexpr double kPi = std::numbers::pi;
 
 Object3D car(const Vec3& c, double yaw, double score = 5.0) {
   Object3D o;

@@ -1,10 +1,17 @@
 #pragma once
-// Short names for the Eigen types used across liotrack.
+// Short names for the Eigen types used across liotrack, common constants and the angle helpers.
+
+#include <limits>
+#include <numbers>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 namespace liotrack {
+
+inline constexpr double kPi = std::numbers::pi;
+inline constexpr double kDeg = kPi / 180.0;  ///< radians per degree
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
