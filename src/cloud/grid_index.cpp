@@ -18,11 +18,6 @@ bool try_key(const Vec3& p, double inv, VoxelKey& key) { return try_voxel_key(p,
 template <class Key>
 using HashOf = std::conditional_t<std::is_same_v<Key, CellKey>, CellKeyHash, VoxelKeyHash>;
 
-bool before(const Neighbor& a, const Neighbor& b) {
-  return a.squared_distance < b.squared_distance ||
-         (a.squared_distance == b.squared_distance && a.index < b.index);
-}
-
 }  // namespace
 
 template <int Dim>
@@ -158,7 +153,7 @@ void GridIndex<Dim>::radius(const Point& q, double r, std::vector<Neighbor>& out
       }
     }
   }
-  if (sorted) std::sort(out.begin(), out.end(), before);
+  if (sorted) std::sort(out.begin(), out.end(), nearer_first);
 }
 
 template class GridIndex<2>;

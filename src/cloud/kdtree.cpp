@@ -8,19 +8,13 @@ namespace liotrack {
 
 namespace {
 
-// Strict order of neighbours: nearer first, then lower input index (deterministic ties).
-bool kd_before(const Neighbor& a, const Neighbor& b) {
-  return a.squared_distance < b.squared_distance ||
-         (a.squared_distance == b.squared_distance && a.index < b.index);
-}
-
 // Keeps the k best neighbours sorted (k is small in practice: insertion beats a heap).
 void insert_bounded(std::vector<Neighbor>& out, std::size_t k, const Neighbor& n) {
   if (out.size() == k) {
-    if (!kd_before(n, out.back())) return;
+    if (!nearer_first(n, out.back())) return;
     out.pop_back();
   }
-  out.insert(std::upper_bound(out.begin(), out.end(), n, kd_before), n);
+  out.insert(std::upper_bound(out.begin(), out.end(), n, nearer_first), n);
 }
 
 }  // namespace
@@ -138,7 +132,7 @@ void KdTree<Dim>::radius(const Point& query, double r, std::vector<Neighbor>& ou
   out.clear();
   if (points_.empty() || !query.allFinite()) return;
   radius_node(0, query, r * r, out);
-  if (sorted) std::sort(out.begin(), out.end(), kd_before);
+  if (sorted) std::sort(out.begin(), out.end(), nearer_first);
 }
 
 template <int Dim>

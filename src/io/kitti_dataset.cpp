@@ -8,17 +8,13 @@
 #include "liotrack/io/kitti_detections.hpp"
 #include "liotrack/io/kitti_label.hpp"
 #include "liotrack/io/timestamps.hpp"
+#include "text_io.hpp"
 
 namespace liotrack {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-bool is_file(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
 
 bool is_dir(const fs::path& p) {
   std::error_code ec;
@@ -34,7 +30,7 @@ std::string numbered(std::size_t i, int digits, const char* ext) {
 // Number of consecutive files 0, 1, 2, ... named with `digits` digits.
 std::size_t count_numbered(const fs::path& dir, int digits, const char* ext) {
   std::size_t n = 0;
-  while (is_file(dir / numbered(n, digits, ext))) ++n;
+  while (io_detail::is_file(dir / numbered(n, digits, ext))) ++n;
   return n;
 }
 
@@ -97,7 +93,7 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   const Camera& camera = *calibration_.camera;
 
   std::size_t n_oxts = 0;
-  if (const fs::path oxts = split / "oxts" / (sequence + ".txt"); is_file(oxts)) {
+  if (const fs::path oxts = split / "oxts" / (sequence + ".txt"); io_detail::is_file(oxts)) {
     oxts_ = read_oxts_tracking(oxts);
     T_world_imu_ = oxts_to_poses(oxts_);
     n_oxts = oxts_.size();
@@ -109,7 +105,7 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   if (info_.has_lidar) n_sweeps = count_numbered(velodyne_dir_, 6, ".bin");
 
   std::size_t n_labels = 0;
-  if (const fs::path lab = split / "label_02" / (sequence + ".txt"); is_file(lab)) {
+  if (const fs::path lab = split / "label_02" / (sequence + ".txt"); io_detail::is_file(lab)) {
     labels_ = kitti_labels_by_frame(read_kitti_labels(lab), camera);
     n_labels = labels_.size();
     info_.has_gt_objects = true;
@@ -118,7 +114,7 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
     std::vector<Object3D> all;
     for (const std::string& cls : config_.classes) {
       const fs::path file = root / "detections" / ("pointrcnn_" + cls) / (sequence + ".txt");
-      if (!is_file(file)) throw InputError(file.string(), "missing detection file (detections = pointrcnn)");
+      if (!io_detail::is_file(file)) throw InputError(file.string(), "missing detection file (detections = pointrcnn)");
       const auto dets = read_kitti_detections(file, camera);
       all.insert(all.end(), dets.begin(), dets.end());
     }
@@ -139,7 +135,7 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   if (config_.timestamps == KittiTimestamps::Raw) {
     const std::string drive = kitti_raw_drive(sequence);
     const fs::path ts = root / "raw" / drive / "oxts" / "timestamps.txt";
-    if (!drive.empty() && is_file(ts)) {
+    if (!drive.empty() && io_detail::is_file(ts)) {
       const auto t = read_kitti_timestamps(ts);
       if (t.size() < n) {
         throw InputError(ts.string(), "has " + std::to_string(t.size()) + " stamps for " + std::to_string(n) +
@@ -201,7 +197,7 @@ KittiRawDataset::KittiRawDataset(const fs::path& drive_dir, const KittiRawConfig
   if (oxts_.packets.empty()) throw InputError((drive_dir / "oxts" / "timestamps.txt").string(), "no OXTS stamps");
   info_.has_imu = info_.has_gnss = info_.has_gt_poses = true;
 
-  if (const fs::path vt = drive_dir / "velodyne_points" / "timestamps.txt"; is_file(vt)) {
+  if (const fs::path vt = drive_dir / "velodyne_points" / "timestamps.txt"; io_detail::is_file(vt)) {
     const auto velo = read_kitti_timestamps(vt);
     if (velo.size() != stamps_.size()) {
       throw InputError(vt.string(), "has " + std::to_string(velo.size()) + " stamps but oxts/timestamps.txt has " +

@@ -25,11 +25,6 @@ using nlohmann::json;
 
 namespace {
 
-bool file_exists(const fs::path& p) {
-  std::error_code ec;
-  return fs::is_regular_file(p, ec);
-}
-
 /// The data lines of a CSV file with their 1-based numbers; the first line must be `header`.
 std::vector<std::pair<std::size_t, std::vector<std::string_view>>> csv_rows(const std::string& text,
                                                                             const std::string& path,
@@ -293,7 +288,7 @@ SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warni
   if (info_.has_gnss) gnss_ = read_gnss_csv(dir / "gnss.csv");
   const std::size_t n = meta_.num_frames;
   poses_.assign(n, std::nullopt);
-  if (file_exists(dir / "gt" / "poses_lidar.tum")) {
+  if (io_detail::is_file(dir / "gt" / "poses_lidar.tum")) {
     const Trajectory gt = read_tum(dir / "gt" / "poses_lidar.tum");
     info_.has_gt_poses = true;
     std::size_t matched = 0;
@@ -320,7 +315,7 @@ SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warni
     if (skipped > 0) warn(warnings, file.string() + ": " + std::to_string(skipped) + " objects of frames >= num_frames skipped");
     return out;
   };
-  if (file_exists(dir / "gt" / "objects_lidar.csv")) {
+  if (io_detail::is_file(dir / "gt" / "objects_lidar.csv")) {
     info_.has_gt_objects = true;
     objects_ = by_frame(read_objects_csv(dir / "gt" / "objects_lidar.csv"), dir / "gt" / "objects_lidar.csv");
   } else {

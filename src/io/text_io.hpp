@@ -11,6 +11,9 @@
 
 namespace liotrack::io_detail {
 
+/// True for an existing regular file (false, not an exception, when it cannot be checked).
+bool is_file(const std::filesystem::path& path);
+
 /// The whole file as bytes; InputError(path, "cannot open file") when it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 

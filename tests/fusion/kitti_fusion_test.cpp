@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "liotrack/eval/error_stats.hpp"
 #include "liotrack/fusion/fusion_run.hpp"
 #include "liotrack/io/kitti_dataset.hpp"
 #include "testing/testing.hpp"
@@ -45,13 +46,6 @@ struct ErrorSample {
   double range;  // m, sensor to the labelled centre
   double error;  // m, bird's-eye centre error
 };
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 bool evaluated(ObjectClass c) {
   return c == ObjectClass::Car || c == ObjectClass::Van || c == ObjectClass::Cyclist || c == ObjectClass::Pedestrian;
@@ -95,7 +89,7 @@ void print_table(const std::string& title, const std::vector<ErrorSample>& errs,
   std::printf("%s: %zu samples, median %.3f m\n", title.c_str(), errs.size(), [&] {
     std::vector<double> e;
     for (const auto& s : errs) e.push_back(s.error);
-    return median(e);
+    return compute_error_stats(e).median;
   }());
   for (const ObjectClass c : {ObjectClass::Car, ObjectClass::Van, ObjectClass::Cyclist, ObjectClass::Pedestrian}) {
     std::vector<double> e;
@@ -104,14 +98,14 @@ void print_table(const std::string& title, const std::vector<ErrorSample>& errs,
     }
     const auto it = labels.find(c);
     std::printf("  %-10s n=%4zu of %4zu labelled, median %.3f m\n", std::string(to_string(c)).c_str(), e.size(),
-                it == labels.end() ? std::size_t{0} : it->second, median(e));
+                it == labels.end() ? std::size_t{0} : it->second, compute_error_stats(e).median);
   }
   for (double lo = 0.0; lo < 40.0; lo += 10.0) {
     std::vector<double> e;
     for (const auto& s : errs) {
       if (s.range >= lo && s.range < lo + 10.0) e.push_back(s.error);
     }
-    std::printf("  range %2.0f-%2.0f m n=%4zu median %.3f m\n", lo, lo + 10.0, e.size(), median(e));
+    std::printf("  range %2.0f-%2.0f m n=%4zu median %.3f m\n", lo, lo + 10.0, e.size(), compute_error_stats(e).median);
   }
 }
 
@@ -139,7 +133,7 @@ TEST(KittiFusion, Sequence0000LabelBoxesMedianCentreError) {
   std::vector<double> e;
   for (const auto& s : errs) e.push_back(s.error);
   ASSERT_GT(e.size(), 500u);
-  const double med = median(e);
+  const double med = compute_error_stats(e).median;
   RecordProperty("median_bev_centre_error_m", std::to_string(med));
   EXPECT_LE(med, 0.6);
 }
@@ -161,7 +155,7 @@ TEST(KittiFusion, AblationsAgainstTheSeedLikePipeline) {
     print_table(name, errs, labels);
     std::vector<double> e;
     for (const auto& s : errs) e.push_back(s.error);
-    return median(e);
+    return compute_error_stats(e).median;
   };
   const FusionRunConfig ours = kitti_config(PoseSource::GroundTruth);
   FusionRunConfig seed = ours;  // PCA box, most points, no completion, no object-motion compensation

@@ -9,19 +9,13 @@
 #include <numbers>
 #include <vector>
 
+#include "liotrack/eval/error_stats.hpp"
 #include "liotrack/fusion/fusion_evaluation.hpp"
 #include "liotrack/sim/sim_dataset.hpp"
 #include "liotrack/sim/simulator.hpp"
 
 namespace liotrack {
 namespace {
-
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 // The 60 s harbour of seed 1 (the preset's), simulated once for the tests of this file.
 const SimDataset& harbour_seed1() {
@@ -65,8 +59,8 @@ TEST(SimHarbour, GroundTruthPosesMeetTheHarbourFloors) {
     heading.push_back(m.heading_error * 180.0 / std::numbers::pi);
   }
   EXPECT_GE(centre.size(), 400u);                 // measured 532
-  EXPECT_LE(median(centre), 0.5);                 // measured 0.285 m
-  EXPECT_LE(median(heading), 10.0);               // measured 0.21 deg
+  EXPECT_LE(compute_error_stats(centre).median, 0.5);                 // measured 0.285 m
+  EXPECT_LE(compute_error_stats(heading).median, 10.0);               // measured 0.21 deg
   EXPECT_LE(e.all.centre_median, 0.5);            // all boats: measured 0.315 m over 689 samples
   EXPECT_LE(e.all.heading_median * 180.0 / std::numbers::pi, 10.0);
 

@@ -16,6 +16,7 @@
 
 #include <GeographicLib/UTMUPS.hpp>
 
+#include "liotrack/eval/error_stats.hpp"
 #include "liotrack/fusion/fusion_run.hpp"
 #include "liotrack/fusion/obstacle_tracker.hpp"
 #include "testing/testing.hpp"
@@ -183,11 +184,6 @@ std::vector<Detection2D> render_boxes(const Scene& s, const Sweep& sweep, double
   return out;
 }
 
-double median_of(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? std::nan("") : v[v.size() / 2];
-}
-
 TEST(SyntheticScene, EveryBoatTrackedStaticOnesStaticErrorsBounded) {
   const Scene scene = make_scene();
   ObstacleTrackerConfig cfg;
@@ -242,8 +238,8 @@ TEST(SyntheticScene, EveryBoatTrackedStaticOnesStaticErrorsBounded) {
     EXPECT_EQ(ids_of[id].size(), 1u);  // one id over the visible life
     // Tracked (confirmed and updated) in all but the first min_hits - 1 frames and a few misses.
     EXPECT_GE(frames_tracked[id], frames_visible[id] - 2 - 4);
-    const double pe = median_of(pos_err[id]);
-    const double ye = median_of(yaw_err[id]);
+    const double pe = compute_error_stats(pos_err[id]).median;
+    const double ye = compute_error_stats(yaw_err[id]).median;
     std::printf("object %d: visible %d frames, tracked %d, median position error %.3f m, heading error %.2f deg\n", id,
                 frames_visible[id], frames_tracked[id], pe, ye / kDeg);
     EXPECT_LE(pe, 0.5);
@@ -349,11 +345,11 @@ TEST(SyntheticScene, TelemetryRouteWithAGapAndABadFix) {
   }
   for (const int id : {1, 2, 3, 4}) {
     ASSERT_FALSE(err[id].empty()) << id;
-    std::printf("telemetry route, object %d: median position error %.3f m over %zu frames\n", id, median_of(err[id]),
+    std::printf("telemetry route, object %d: median position error %.3f m over %zu frames\n", id, compute_error_stats(err[id]).median,
                 err[id].size());
-    EXPECT_LE(median_of(err[id]), 0.5) << id;
+    EXPECT_LE(compute_error_stats(err[id]).median, 0.5) << id;
   }
-  for (const int id : {1, 2}) EXPECT_LE(median_of(yaw_err[id]), 10.0 * kDeg) << id;
+  for (const int id : {1, 2}) EXPECT_LE(compute_error_stats(yaw_err[id]).median, 10.0 * kDeg) << id;
   // The platform trajectory is the NED pose of the LiDAR: it starts at the origin.
   ASSERT_FALSE(r.platform.empty());
   EXPECT_LT(r.platform[0].T_world_body.translation().norm(), 1e-6);

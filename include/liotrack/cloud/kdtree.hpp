@@ -27,6 +27,13 @@ struct Neighbor {
   friend bool operator==(const Neighbor&, const Neighbor&) = default;
 };
 
+/// The order of sorted query results: nearer first, the lower input index on equal distances
+/// (so that ties are deterministic).
+inline bool nearer_first(const Neighbor& a, const Neighbor& b) {
+  return a.squared_distance < b.squared_distance ||
+         (a.squared_distance == b.squared_distance && a.index < b.index);
+}
+
 template <int Dim>
 class KdTree {
  public:
