@@ -62,6 +62,7 @@ struct LioOdometry::Impl {
   WarningSink sink;
   VoxelHashMap map;
   Registration registration;
+  Registration fine_registration;  // the coarse-to-fine stage (fine_registration_voxel > 0)
   Smoother smoother;
   ImuBuffer imu;
   Trajectory trajectory;
@@ -99,12 +100,17 @@ struct LioOdometry::Impl {
 
   Impl(const OdometryConfig& c, const Calibration& cal, WarningSink s)
       : cfg(c), calib(cal), sink(std::move(s)), map(c.map), registration(with_threads(c)),
-        smoother(solver_config(c)) {
+        fine_registration(fine_config(c)), smoother(solver_config(c)) {
     T_body_lidar = calib.T_lidar_imu.inverse();
   }
   static RegistrationConfig with_threads(const OdometryConfig& c) {
     RegistrationConfig r = c.registration;
     r.num_threads = c.num_threads;
+    return r;
+  }
+  static RegistrationConfig fine_config(const OdometryConfig& c) {
+    RegistrationConfig r = with_threads(c);
+    r.max_iterations = c.fine_iterations;
     return r;
   }
   static SmootherConfig solver_config(const OdometryConfig& c) {
@@ -210,6 +216,26 @@ struct LioOdometry::Impl {
 
   // --- GNSS ---------------------------------------------------------------------------
   // The fixes of this sweep in ENU (those within gnss_max_time_offset of the stamp).
+  // The fine stage of coarse to fine: the pose from fine_iterations more iterations on the
+  // sweep at fine_registration_voxel; the information and point weights keep the coarse
+  // stage's total (so the LiDAR's weight against the motion prior does not grow with the
+  // number of points). A failed fine stage keeps the coarse result.
+  void refine(RegistrationResult& reg, const std::vector<Vec3>& frame_pts, double kernel, bool keep) {
+    const std::vector<Vec3> fine = voxel_downsample(std::span<const Vec3>(frame_pts), cfg.fine_registration_voxel);
+    RegistrationResult f = fine_registration.align(fine, map, reg.T_world_lidar, keep, kernel);
+    if (f.num_correspondences < static_cast<std::size_t>(cfg.registration.min_correspondences) ||
+        !f.T_world_lidar.translation().allFinite()) {
+      return;
+    }
+    reg.T_world_lidar = f.T_world_lidar;
+    reg.rms = f.rms;
+    if (keep) {
+      const double scale = static_cast<double>(reg.correspondences.size()) /
+                           static_cast<double>(std::max<std::size_t>(f.correspondences.size(), 1));
+      for (PlaneCorrespondence& c : f.correspondences) c.weight *= scale;
+      reg.correspondences = std::move(f.correspondences);
+    }
+  }
   std::vector<GnssMeasurement> gnss_fixes(const Frame& f) {
     std::vector<GnssMeasurement> out;
     if (!cfg.use_gnss) return out;
@@ -491,9 +517,11 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     } else {
       const double sigma = model_samples > 0 ? std::sqrt(model_sse / model_samples) : cfg.initial_model_error;
       const double kernel = std::clamp(sigma / 3.0, cfg.registration.kernel_scale, 1.0);
-      reg = registration.align(source, map, T_pred_wl, cfg.lidar_factor == LidarFactorKind::Points, kernel);
+      const bool keep = cfg.lidar_factor == LidarFactorKind::Points;
+      reg = registration.align(source, map, T_pred_wl, keep, kernel);
       registered = reg.num_correspondences >= static_cast<std::size_t>(cfg.registration.min_correspondences) &&
                    reg.T_world_lidar.translation().allFinite();
+      if (registered && cfg.fine_registration_voxel > 0.0) refine(reg, frame_pts, kernel, keep);
       if (!registered) {
         warn("sweep " + std::to_string(k) + ": registration failed (" + std::to_string(reg.num_correspondences) +
              " correspondences): pose predicted");

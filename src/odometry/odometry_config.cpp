@@ -18,6 +18,9 @@ void OdometryConfig::validate() const {
   require(std::isfinite(max_range) && max_range > min_range, "max_range", "must be > min_range");
   require(pos(map_voxel), "map_voxel", "must be > 0");
   require(pos(registration_voxel), "registration_voxel", "must be > 0");
+  require(std::isfinite(fine_registration_voxel) && fine_registration_voxel >= 0.0, "fine_registration_voxel",
+          "must be >= 0");
+  require(fine_iterations >= 1 && fine_iterations <= 1000, "fine_iterations", "must be in [1, 1000]");
   require(min_points >= 10, "min_points", "must be >= 10");
   map.validate();
   registration.validate();
@@ -71,6 +74,14 @@ OdometryConfig odometry_preset(std::string_view name) {
     // at least as good on every figure of the full run of 0000 (not on APE and end drift with
     // dropped sweeps; docs/kitti.md).
     cfg.imu.accel_noise = 1.0;
+    // The HDL-64's dense sweeps (docs/kitti.md, "The registration of the kitti preset"): planes
+    // from up to 10 map points within 1 m, weighted by their thickness (1 cm), and 3 more
+    // iterations on the sweep at 0.75 m after the 1.5 m solution. On 0000 every odometry figure
+    // but the parked cars (+4 mm) improves, for ~10 ms a sweep.
+    cfg.registration.max_neighbors = 10;
+    cfg.registration.plane_thickness = 0.01;
+    cfg.fine_registration_voxel = 0.75;
+    cfg.fine_iterations = 3;
     return cfg;
   }
   throw ConfigError("preset", "unknown odometry preset '" + std::string(name) + "' (default|kitti)");

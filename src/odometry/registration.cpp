@@ -15,9 +15,12 @@ void RegistrationConfig::validate() const {
   require(max_iterations >= 1 && max_iterations <= 1000, "max_iterations", "must be in [1, 1000]");
   require(std::isfinite(convergence) && convergence > 0.0, "convergence", "must be > 0");
   require(num_neighbors >= 3 && num_neighbors <= 32, "num_neighbors", "must be in [3, 32]");
+  require(max_neighbors == 0 || (max_neighbors >= num_neighbors && max_neighbors <= 32), "max_neighbors",
+          "must be 0 or in [num_neighbors, 32]");
   require(std::isfinite(max_neighbor_distance) && max_neighbor_distance > 0.0, "max_neighbor_distance",
           "must be > 0");
   require(std::isfinite(max_plane_rms) && max_plane_rms > 0.0, "max_plane_rms", "must be > 0");
+  require(std::isfinite(plane_thickness) && plane_thickness >= 0.0, "plane_thickness", "must be >= 0");
   require(std::isfinite(kernel_scale) && kernel_scale > 0.0, "kernel_scale", "must be > 0");
   require(std::isfinite(max_residual) && max_residual > 0.0, "max_residual", "must be > 0");
   require(std::isfinite(reassociation_distance) && reassociation_distance >= 0.0,
@@ -42,6 +45,7 @@ constexpr double kMinSpreadRatio = 0.15;
 struct Plane {
   Vec3 n = Vec3::Zero();
   double d = 0.0;
+  double weight = 1.0;  // s^2 / (s^2 + lambda_min), 1 without plane_thickness
   bool valid = false;
 };
 
@@ -65,7 +69,8 @@ struct Normal6 {
 // or nearly collinear (spread across their main line below three times the RMS off the plane,
 // or below kMinSpreadRatio of their length). Known limitation: where one scan ring crosses an edge, the points of both
 // faces can lie in one plane across the edge; the robust kernel bounds their influence.
-Plane fit_plane(std::span<const MapNeighbor> nb, double max_rms) {
+// thickness s > 0 gives the plane the weight s^2 / (s^2 + lambda_min).
+Plane fit_plane(std::span<const MapNeighbor> nb, double max_rms, double thickness) {
   Plane pl;
   Vec3 c = Vec3::Zero();
   for (const auto& m : nb) c += m.point;
@@ -82,6 +87,7 @@ Plane fit_plane(std::span<const MapNeighbor> nb, double max_rms) {
   if (!(ev[0] <= max_rms * max_rms) || !(ev[1] > 9.0 * ev[0]) || !(ev[1] > kMinSpreadRatio * ev[2])) return pl;
   pl.n = es.eigenvectors().col(0).normalized();
   pl.d = -pl.n.dot(c);
+  if (thickness > 0.0) pl.weight = thickness * thickness / (thickness * thickness + std::max(ev[0], 0.0));
   pl.valid = true;
   return pl;
 }
@@ -128,7 +134,8 @@ RegistrationResult Registration::align(std::span<const Vec3> points, const Voxel
   m.planes.assign(n, Plane{});
   if (n == 0 || map.empty()) return result;
 
-  const std::size_t k = static_cast<std::size_t>(cfg.num_neighbors);
+  const std::size_t k_min = static_cast<std::size_t>(cfg.num_neighbors);
+  const std::size_t k = static_cast<std::size_t>(std::max(cfg.max_neighbors, cfg.num_neighbors));
   const double c = kernel_scale > 0.0 ? kernel_scale : cfg.kernel_scale;
   const double c2 = c * c;
   SE3 T = guess;
@@ -145,8 +152,9 @@ RegistrationResult Registration::align(std::span<const Vec3> points, const Voxel
       for (std::size_t i = begin; i < end; ++i) {
         const Vec3 q = R * points[i] + t;
         const std::size_t found = map.knn(q, k, cfg.max_neighbor_distance, std::span(buf.data(), k));
-        m.planes[i] = found == k ? fit_plane(std::span<const MapNeighbor>(buf.data(), k), cfg.max_plane_rms)
-                                 : Plane{};
+        m.planes[i] = found >= k_min ? fit_plane(std::span<const MapNeighbor>(buf.data(), found),
+                                                 cfg.max_plane_rms, cfg.plane_thickness)
+                                     : Plane{};
       }
     });
     T_assoc = T;
@@ -166,7 +174,7 @@ RegistrationResult Registration::align(std::span<const Vec3> points, const Voxel
         const double r = pl.n.dot(Rp + t) + pl.d;
         if (std::abs(r) > cfg.max_residual) continue;
         const double den = c2 + r * r;
-        const double w = c2 * c2 / (den * den);
+        const double w = pl.weight * c2 * c2 / (den * den);
         Vec6 J;
         J << pl.n, Rp.cross(pl.n);
         acc.H.noalias() += w * J * J.transpose();
@@ -246,7 +254,7 @@ RegistrationResult Registration::align(std::span<const Vec3> points, const Voxel
       const double r = pl.n.dot(R * points[i] + t) + pl.d;
       if (std::abs(r) > cfg.max_residual) continue;
       const double den = c2 + r * r;
-      result.correspondences.push_back({points[i], pl.n, pl.d, c2 * c2 / (den * den)});
+      result.correspondences.push_back({points[i], pl.n, pl.d, pl.weight * c2 * c2 / (den * den)});
     }
   }
   return result;

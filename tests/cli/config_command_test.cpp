@@ -2,6 +2,8 @@
 // what it prints loads back through --config unchanged.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "cli_testing.hpp"
 #include "testing/testing.hpp"
 
@@ -44,6 +46,26 @@ TEST(ConfigCommand, SensorPresetFilesLoadIntoTheirCommands) {
   EXPECT_NE(r.out.find("    enabled: false  # motion-compensate the sweeps"), std::string::npos);
   EXPECT_NE(r.out.find("    accel_noise: 1  #"), std::string::npos);
   EXPECT_NE(r.out.find("    timestamps: raw  #"), std::string::npos);
+  // The file holds the whole odometry preset `kitti` (what --kitti picks): the odometry
+  // sections of the two printed configurations are the same, line by line.
+  const ExeResult preset = run_exe("run --sim-scene urban --odometry-preset kitti --out " + (dir / "p").string() +
+                                       " --print-config",
+                                   dir);
+  ASSERT_EQ(preset.code, 0) << preset.err;
+  const auto odometry_block = [](const std::string& text) {
+    std::istringstream in(text);
+    std::string line;
+    std::string block;
+    bool inside = false;
+    while (std::getline(in, line)) {
+      if (!line.empty() && line[0] != ' ') inside = line.rfind("odometry:", 0) == 0;
+      if (inside) block += line + '\n';
+    }
+    return block;
+  };
+  const std::string from_file = odometry_block(r.out);
+  EXPECT_NE(from_file.find("fine_registration_voxel: 0.75"), std::string::npos) << from_file;
+  EXPECT_EQ(from_file, odometry_block(preset.out));
   r = run_exe("fuse --sim " + dir.string() + " --config " + (config / "vlp16_usv.yaml").string() + " --out " +
                   (dir / "y").string() + " --print-config",
               dir);

@@ -80,6 +80,39 @@ TEST(LioOdometry, LidarOnlyTracksASmoothDrive) {
   }
 }
 
+// Coarse to fine (fine_registration_voxel): the pose from a few more iterations on the sweep
+// at a finer voxel. Both ways a sweep can enter the window (its pose with the coarse stage's
+// information, or its points with their weights scaled to the coarse stage's total) track the
+// drive more closely than the coarse stage alone.
+TEST(LioOdometry, CoarseToFineTracksASmoothDrive) {
+  for (const LidarFactorKind kind : {LidarFactorKind::Pose, LidarFactorKind::Points}) {
+    SCOPED_TRACE(kind == LidarFactorKind::Pose ? "pose" : "points");
+    OdometryConfig coarse = lidar_only_config();
+    coarse.lidar_factor = kind;
+    OdometryConfig fine = coarse;
+    fine.fine_registration_voxel = 0.5;
+    fine.fine_iterations = 3;
+    const RunResult rc = run(smooth_frames(), coarse, smooth_spec().T_body_lidar);
+    const RunResult rf = run(smooth_frames(), fine, smooth_spec().T_body_lidar);
+    const auto ec = frame_errors(smooth_frames(), rc.poses);
+    const auto ef = frame_errors(smooth_frames(), rf.poses);
+    const std::string tag = kind == LidarFactorKind::Pose ? "pose_" : "points_";
+    RecordProperty(tag + "coarse_trans_m", std::to_string(ec.trans_rmse));
+    RecordProperty(tag + "fine_trans_m", std::to_string(ef.trans_rmse));
+    // Exact surfaces: the finer sweep fits them better than the 1.5 m voxels.
+    EXPECT_LT(ef.trans_rmse, ec.trans_rmse);
+    EXPECT_LT(ef.trans_rmse, 0.01);
+    EXPECT_LT(ef.rot_rmse, 0.05 * std::numbers::pi / 180);
+    EXPECT_TRUE(rf.warnings.empty()) << rf.warnings.front();
+    double moved = 0.0;
+    for (std::size_t k = 0; k < rf.poses.size(); ++k) {
+      EXPECT_EQ(rf.steps[k].status, OdometryStatus::Tracking) << k;
+      moved = std::max(moved, (rf.poses[k].translation() - rc.poses[k].translation()).norm());
+    }
+    EXPECT_GT(moved, 1e-4);
+  }
+}
+
 TEST(LioOdometry, LioInitialisesAndTracksASmoothDrive) {
   const RunResult r = run(smooth_frames(), lio_config(), smooth_spec().T_body_lidar);
   ASSERT_TRUE(r.warned("IMU initialised"));

@@ -93,6 +93,71 @@ TEST(Registration, ReportsACorridorAsDegenerate) {
   EXPECT_LT(r.information(0, 0), 0.05 * r.information(1, 1));
 }
 
+// Up to max_neighbors > num_neighbors within max_neighbor_distance, and the thickness weight
+// s^2 / (s^2 + lambda_min): the preset of the KITTI HDL-64 recovers the same offset.
+TEST(Registration, RecoversAKnownOffsetWithMoreNeighboursAndThicknessWeights) {
+  const Scene scene = testing::street_scene(200.0);
+  const SE3 truth(SO3::from_rpy(0.01, -0.015, 0.05), Vec3(1.0, 0.5, 0.1));
+  MapAndSweep s = make_setup(scene, truth);
+  const SE3 guess = truth * SE3(SO3::from_rpy(0.0, 0.01, 0.035), Vec3(0.3, -0.25, 0.1));
+  RegistrationConfig cfg;
+  cfg.max_neighbors = 10;
+  cfg.plane_thickness = 0.01;
+  Registration reg(cfg);
+  const RegistrationResult r = reg.align(s.source, s.map, guess, true);
+  EXPECT_TRUE(r.converged);
+  EXPECT_GT(r.num_correspondences, s.source.size() / 2);
+  const SE3 E = truth.inverse() * r.T_world_lidar;
+  EXPECT_LT(E.translation().norm(), 0.01);
+  EXPECT_LT(E.so3().log().norm(), 0.05 * std::numbers::pi / 180.0);
+  for (const PlaneCorrespondence& c : r.correspondences) {
+    EXPECT_GT(c.weight, 0.0);
+    EXPECT_LE(c.weight, 1.0);
+  }
+}
+
+// One plane by hand: five places in the plane z = 0, each with a point at z = +e and one at
+// z = -e, so the neighbours' centroid is at z = 0 and their variance along the normal is
+// exactly e^2. A sweep point at height r above it has the residual r and the weight
+// s^2 / (s^2 + e^2) * c^4 / (c^2 + r^2)^2 (thickness times Geman-McClure).
+TEST(Registration, ThicknessWeightOfAHandMadePlane) {
+  const double e = 0.01;
+  const double r = 0.05;
+  VoxelHashMap map(VoxelHashMapConfig{2.0, 20, 0.0, 100.0});
+  std::vector<Vec3> pts;
+  for (const auto& [x, y] : std::vector<std::pair<double, double>>{{0.3, 0.3}, {-0.3, 0.3}, {-0.3, -0.3}, {0.3, -0.3}, {0.0, 0.1}}) {
+    pts.emplace_back(x, y, e);
+    pts.emplace_back(x, y, -e);
+  }
+  map.insert(pts);
+  const std::vector<Vec3> source = {Vec3(0.0, 0.0, r)};
+  for (const double s : {0.0, 0.01, 0.02}) {
+    RegistrationConfig cfg;
+    cfg.max_neighbors = 10;
+    cfg.plane_thickness = s;
+    cfg.kernel_scale = 0.1;
+    Registration reg(cfg);
+    const RegistrationResult res = reg.align(source, map, SE3(), true);  // too few to solve: stays put
+    ASSERT_EQ(res.correspondences.size(), 1U) << s;
+    const PlaneCorrespondence& c = res.correspondences.front();
+    EXPECT_NEAR(std::abs(c.normal.z()), 1.0, 1e-12);
+    EXPECT_NEAR(std::abs(c.normal.dot(source[0]) + c.d), r, 1e-12);
+    const double c2 = 0.01;
+    const double kernel = c2 * c2 / ((c2 + r * r) * (c2 + r * r));  // 0.64
+    const double thickness = s > 0.0 ? s * s / (s * s + e * e) : 1.0;  // 1, 0.5, 0.8
+    // lambda_min from the closed-form 3x3 eigen-solver (computeDirect): ~1e-8 relative.
+    EXPECT_NEAR(c.weight, thickness * kernel, 1e-7) << s;
+  }
+  // Ten map points in reach: a plane needs num_neighbors of them and takes up to max_neighbors.
+  RegistrationConfig need11;
+  need11.num_neighbors = 11;
+  need11.max_neighbors = 12;
+  EXPECT_TRUE(Registration(need11).align(source, map, SE3(), true).correspondences.empty());
+  RegistrationConfig five;  // the five nearest (the pair at (0, 0.1), three upper corners) are a plane too
+  five.num_neighbors = 5;
+  EXPECT_EQ(Registration(five).align(source, map, SE3(), true).correspondences.size(), 1U);
+}
+
 TEST(Registration, EmptyInputsAreNotConverged) {
   VoxelHashMap map;
   Registration reg;
@@ -113,6 +178,22 @@ TEST(Registration, ConfigValidation) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "num_neighbors");
+  }
+  RegistrationConfig few_max;
+  few_max.max_neighbors = 4;  // below num_neighbors (5)
+  try {
+    Registration r(few_max);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "max_neighbors");
+  }
+  RegistrationConfig negative;
+  negative.plane_thickness = -0.01;
+  try {
+    Registration r(negative);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "plane_thickness");
   }
 }
 

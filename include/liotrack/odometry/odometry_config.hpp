@@ -57,6 +57,12 @@ struct OdometryConfig {
   double max_range = 100.0;           ///< m
   double map_voxel = 0.5;             ///< m, sweep downsampling for the map (and output)
   double registration_voxel = 1.5;    ///< m, sweep downsampling for registration
+  // Coarse to fine: after the registration at registration_voxel, fine_iterations more
+  // Gauss-Newton iterations with the sweep downsampled at fine_registration_voxel, from the
+  // coarse pose. The sweep's weight in the window (information, point weights) stays that of
+  // the coarse stage.
+  double fine_registration_voxel = 0.0;  ///< m, 0: no fine stage
+  int fine_iterations = 2;
   int min_points = 100;               ///< fewer registration points: the sweep is not registered
 
   VoxelHashMapConfig map{0.5, 20, 0.0, 100.0};  ///< 0.5 m voxels measured best on KITTI
@@ -123,6 +129,8 @@ struct OdometryConfig {
     v("max_range", max_range, "m, farther points are dropped");
     v("map_voxel", map_voxel, "m, sweep downsampling for the map");
     v("registration_voxel", registration_voxel, "m, sweep downsampling for registration");
+    v("fine_registration_voxel", fine_registration_voxel, "m, sweep downsampling of a fine registration stage (0: none)");
+    v("fine_iterations", fine_iterations, "Gauss-Newton iterations of the fine stage");
     v("min_points", min_points, "fewer registration points: the sweep is not registered");
     v("map", map, "the local voxel map");
     v("registration", registration, "scan-to-map registration");
@@ -169,7 +177,10 @@ struct OdometryConfig {
 
 /// Named presets: "default" (sweeps with per-point times or raw spinning sweeps: de-skew on)
 /// and "kitti" (KITTI's sweeps are already motion-compensated: de-skew off; the 10 Hz OXTS
-/// gyro gets 5e-3 rad/s/sqrt(Hz) of noise). Throws ConfigError("preset") for another name.
+/// gyro gets 5e-3 rad/s/sqrt(Hz) of noise and the accelerometer 1.0 m/s^2/sqrt(Hz); the
+/// HDL-64's planes take up to 10 neighbours with thickness weights, and a fine stage at
+/// 0.75 m follows the 1.5 m registration). config/kitti_hdl64.yaml holds the same values.
+/// Throws ConfigError("preset") for another name.
 [[nodiscard]] OdometryConfig odometry_preset(std::string_view name);
 
 }  // namespace liotrack

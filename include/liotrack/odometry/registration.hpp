@@ -6,6 +6,10 @@
 // by Gauss-Newton with the Geman-McClure kernel rho(r) = r^2 c^2 / (c^2 + r^2) (iteratively
 // reweighted, w = c^4 / (c^2 + r^2)^2, as KISS-ICP). The update rotates about the sensor with
 // world-aligned axes, T <- (Exp(dtheta) R, t + drho), Jacobian [n^T, ((R p) x n)^T].
+// With max_neighbors > num_neighbors a plane takes all map points within max_neighbor_distance
+// up to max_neighbors (at least num_neighbors). With plane_thickness s > 0 each residual is
+// also weighted by s^2 / (s^2 + lambda_min), lambda_min the neighbours' variance along the
+// normal (m^2): thick or rough planes count less.
 // Correspondences are searched again whenever the pose has moved enough since the last
 // search to move a point at 30 m by `reassociation_distance`.
 //
@@ -28,9 +32,11 @@ namespace liotrack {
 struct RegistrationConfig {
   int max_iterations = 20;
   double convergence = 1e-4;            ///< m and rad, update norm that ends the iterations
-  int num_neighbors = 5;                ///< map points per plane
+  int num_neighbors = 5;                ///< map points per plane (at least this many)
+  int max_neighbors = 0;                ///< up to this many within max_neighbor_distance (0: num_neighbors)
   double max_neighbor_distance = 1.0;   ///< m, farthest neighbour of a plane (<= map voxel for exactness)
   double max_plane_rms = 0.1;           ///< m, RMS distance of the neighbours to their plane
+  double plane_thickness = 0.0;         ///< m, s of the weight s^2 / (s^2 + lambda_min) (0: off)
   double kernel_scale = 0.1;            ///< m, Geman-McClure scale c (the pipeline's minimum)
   double max_residual = 1.0;            ///< m, larger point-to-plane distances are not used
   double reassociation_distance = 0.03; ///< m, motion (at 30 m) that triggers a new search
@@ -43,9 +49,11 @@ struct RegistrationConfig {
   void fields(V& v) {
     v("max_iterations", max_iterations, "Gauss-Newton iterations");
     v("convergence", convergence, "m and rad, update norm that ends the iterations");
-    v("num_neighbors", num_neighbors, "map points per plane");
+    v("num_neighbors", num_neighbors, "map points per plane (at least)");
+    v("max_neighbors", max_neighbors, "map points per plane at most, within max_neighbor_distance (0: num_neighbors)");
     v("max_neighbor_distance", max_neighbor_distance, "m, farthest neighbour of a plane");
     v("max_plane_rms", max_plane_rms, "m, RMS of the neighbours off their plane");
+    v("plane_thickness", plane_thickness, "m, s of the plane weight s^2 / (s^2 + lambda_min); 0: off");
     v("kernel_scale", kernel_scale, "m, Geman-McClure scale");
     v("max_residual", max_residual, "m, larger point-to-plane distances are ignored");
     v("reassociation_distance", reassociation_distance, "m, motion at 30 m that triggers a new search");
