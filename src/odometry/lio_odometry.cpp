@@ -214,8 +214,6 @@ struct LioOdometry::Impl {
     }
   }
 
-  // --- GNSS ---------------------------------------------------------------------------
-  // The fixes of this sweep in ENU (those within gnss_max_time_offset of the stamp).
   // The fine stage of coarse to fine: the pose from fine_iterations more iterations on the
   // sweep at fine_registration_voxel; the information and point weights keep the coarse
   // stage's total (so the LiDAR's weight against the motion prior does not grow with the
@@ -236,6 +234,9 @@ struct LioOdometry::Impl {
       reg.correspondences = std::move(f.correspondences);
     }
   }
+
+  // --- GNSS ---------------------------------------------------------------------------
+  // The fixes of this sweep in ENU (those within gnss_max_time_offset of the stamp).
   std::vector<GnssMeasurement> gnss_fixes(const Frame& f) {
     std::vector<GnssMeasurement> out;
     if (!cfg.use_gnss) return out;

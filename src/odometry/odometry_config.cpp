@@ -71,13 +71,14 @@ OdometryConfig odometry_preset(std::string_view name) {
     // The packet stamps jitter by +-5 ms around the steady scanner (docs/kitti.md): about
     // +-0.025 m of position a step at 5 m/s, which the default accelerometer noise (0.02) does
     // not cover, so the IMU pulled LIO below LiDAR-only on APE and parked cars; with 1.0 LIO is
-    // at least as good on every figure of the full run of 0000 (not on APE and end drift with
-    // dropped sweeps; docs/kitti.md).
+    // at least as good on APE, RPE per frame and parked cars of the full run of 0000
+    // (docs/kitti.md).
     cfg.imu.accel_noise = 1.0;
     // The HDL-64's dense sweeps (docs/kitti.md, "The registration of the kitti preset"): planes
     // from up to 10 map points within 1 m, weighted by their thickness (1 cm), and 3 more
-    // iterations on the sweep at 0.75 m after the 1.5 m solution. On 0000 every odometry figure
-    // but the parked cars (+4 mm) improves, for ~10 ms a sweep.
+    // iterations on the sweep at 0.75 m after the 1.5 m solution. On 0000 every LiDAR-only
+    // figure but the parked cars (+4 mm) improves, and LIO's APE and RPE do, for 1.7-1.9x the
+    // odometry's time (still under 30 ms a sweep on a quiet machine).
     cfg.registration.max_neighbors = 10;
     cfg.registration.plane_thickness = 0.01;
     cfg.fine_registration_voxel = 0.75;

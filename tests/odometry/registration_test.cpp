@@ -1,8 +1,10 @@
-// Scan-to-map registration on ray-cast scenes: a known offset is recovered, a corridor is
-// reported degenerate and does not slide, results do not depend on the thread count.
+// Scan-to-map registration on ray-cast scenes: a known offset is recovered (also with more
+// neighbours and thickness weights), a corridor is reported degenerate and does not slide,
+// results do not depend on the thread count; the thickness weight of a hand-made plane.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <string>
 
 #include "liotrack/cloud/voxel_downsample.hpp"
 #include "liotrack/odometry/registration.hpp"
@@ -170,31 +172,29 @@ TEST(Registration, EmptyInputsAreNotConverged) {
   EXPECT_EQ(r.num_correspondences, 0U);
 }
 
-TEST(Registration, ConfigValidation) {
-  RegistrationConfig cfg;
-  cfg.num_neighbors = 2;
+// The field a rejected configuration names ("" when it is accepted).
+std::string rejected_field(const RegistrationConfig& cfg) {
   try {
     Registration r(cfg);
-    FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "num_neighbors");
+    return e.field();
   }
+  return "";
+}
+
+TEST(Registration, ConfigValidation) {
+  RegistrationConfig cfg;
+  EXPECT_EQ(rejected_field(cfg), "");
+  cfg.num_neighbors = 2;
+  EXPECT_EQ(rejected_field(cfg), "num_neighbors");
   RegistrationConfig few_max;
   few_max.max_neighbors = 4;  // below num_neighbors (5)
-  try {
-    Registration r(few_max);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "max_neighbors");
-  }
+  EXPECT_EQ(rejected_field(few_max), "max_neighbors");
+  few_max.max_neighbors = 5;
+  EXPECT_EQ(rejected_field(few_max), "");
   RegistrationConfig negative;
   negative.plane_thickness = -0.01;
-  try {
-    Registration r(negative);
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_EQ(e.field(), "plane_thickness");
-  }
+  EXPECT_EQ(rejected_field(negative), "plane_thickness");
 }
 
 }  // namespace
