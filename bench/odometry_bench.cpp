@@ -235,24 +235,30 @@ void run_and_report(benchmark::State& state, const Dataset& data, OdometryConfig
 }
 
 // KITTI tracking 0000: args = {mode (0 LiDAR-only, 1 LIO, 2 LIO + GNSS), threads}.
-void BM_KittiOdometry(benchmark::State& state) {
+// The raw drive of sequence 0000: the same sweeps and OXTS packets with their true stamps
+// (the tracking layout stamps frames i * 0.1 s; the scanner turns at ~9.7 Hz). Null (and the
+// benchmark skipped) without the data.
+std::unique_ptr<KittiRawDataset> raw_0000(benchmark::State& state) {
   const fs::path dir = kitti_dir();
   if (!fs::is_directory(dir / "training" / "velodyne" / "0000")) {
     state.SkipWithError("KITTI data not found (set LIOTRACK_KITTI_DIR)");
-    return;
+    return nullptr;
   }
-  // The raw drive of sequence 0000: the same sweeps and OXTS packets with their true stamps
-  // (the tracking layout stamps frames i * 0.1 s; the scanner turns at ~9.7 Hz).
   KittiRawConfig rc;
   rc.calib_file = (dir / "training" / "calib" / "0000.txt").string();
   rc.velodyne_dir = (dir / "training" / "velodyne" / "0000").string();
   rc.label_file = (dir / "training" / "label_02" / "0000.txt").string();
-  const KittiRawDataset data(dir / "raw" / "2011_09_26" / "2011_09_26_drive_0005_sync", rc);
+  return std::make_unique<KittiRawDataset>(dir / "raw" / "2011_09_26" / "2011_09_26_drive_0005_sync", rc);
+}
+
+void BM_KittiOdometry(benchmark::State& state) {
+  const std::unique_ptr<KittiRawDataset> data = raw_0000(state);
+  if (!data) return;
   OdometryConfig cfg = odometry_preset("kitti");
   cfg.mode = state.range(0) == 0 ? OdometryMode::LidarOnly : OdometryMode::Lio;
   cfg.use_gnss = state.range(0) == 2;
   cfg.num_threads = static_cast<int>(state.range(1));
-  run_and_report(state, data, cfg, false);
+  run_and_report(state, *data, cfg, false);
 }
 BENCHMARK(BM_KittiOdometry)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})
@@ -260,6 +266,25 @@ BENCHMARK(BM_KittiOdometry)
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
     ->UseRealTime();
+
+// The cost of the kitti preset's registration (docs/kitti.md): LiDAR-only, one thread, on the
+// raw drive of 0000; arg 0 = the registration before 2026-12-15's sixth session (5 neighbours,
+// no thickness weights, no fine stage), 1 = the preset. Compare the two in one process, e.g.
+//   --benchmark_filter=BM_KittiRegistration --benchmark_repetitions=3
+//   --benchmark_enable_random_interleaving=true
+void BM_KittiRegistration(benchmark::State& state) {
+  const std::unique_ptr<KittiRawDataset> data = raw_0000(state);
+  if (!data) return;
+  OdometryConfig cfg = odometry_preset("kitti");
+  cfg.mode = OdometryMode::LidarOnly;
+  if (state.range(0) == 0) {
+    cfg.registration.max_neighbors = 0;
+    cfg.registration.plane_thickness = 0.0;
+    cfg.fine_registration_voxel = 0.0;
+  }
+  run_and_report(state, *data, cfg, false);
+}
+BENCHMARK(BM_KittiRegistration)->Arg(0)->Arg(1)->ArgName("preset")->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 // The simulator's urban scene: args = {aggressive, LIO (1) or LiDAR-only (0)}; 600 frames of
 // an HDL-64E (the task's benchmark), rendered before timing.
