@@ -250,6 +250,28 @@ TEST(EvalKitti, ReducedRunOnKitti0000) {
     EXPECT_GT(j["tracking"][k]["combined"]["Cyclist"]["hota"].get<double>(), 0.6) << k;
   }
   EXPECT_TRUE(j["checks"].contains("lidar_only_rpe1_m"));
+  // The comparisons of LIO with LiDAR-only are the table's own numbers: at least as good on
+  // the full run, better with dropped sweeps.
+  struct Comparison {
+    const char* check;
+    const char* run;  // "raw_stamps" or "dropped"
+    const char* field;
+  };
+  for (const Comparison& c : {Comparison{"lio_rpe10_deg_vs_lidar_only", "raw_stamps", "rpe10_deg"},
+                              Comparison{"lio_rpe10_m_vs_lidar_only", "raw_stamps", "rpe10_m"},
+                              Comparison{"lio_end_drift_percent_vs_lidar_only", "raw_stamps", "end_drift_percent"},
+                              Comparison{"dropped_lio_rpe1_deg_vs_lidar_only", "dropped", "rpe1_deg"},
+                              Comparison{"dropped_lio_rpe10_deg_vs_lidar_only", "dropped", "rpe10_deg"},
+                              Comparison{"dropped_lio_end_drift_percent_vs_lidar_only", "dropped", "end_drift_percent"}}) {
+    SCOPED_TRACE(c.check);
+    ASSERT_TRUE(j["checks"].contains(c.check));
+    const auto& chk = j["checks"][c.check];
+    const double lio_v = odo[std::string("lio/") + c.run][c.field].get<double>();
+    const double lo_v = odo[std::string("lidar_only/") + c.run][c.field].get<double>();
+    EXPECT_DOUBLE_EQ(chk["value"].get<double>(), lio_v);
+    EXPECT_DOUBLE_EQ(chk["floor"].get<double>(), lo_v);
+    EXPECT_EQ(chk["pass"].get<bool>(), std::string(c.run) == "dropped" ? lio_v < lo_v : lio_v <= lo_v);
+  }
   // Camera-LiDAR fusion with the label_02 boxes (through the COCO JSON the command wrote) and
   // the PointRCNN ones, with the telemetry (UTM -> NED) and the OXTS poses.
   for (const char* k : {"labels/telemetry", "labels/oxts", "pointrcnn/telemetry", "pointrcnn/oxts"}) {
