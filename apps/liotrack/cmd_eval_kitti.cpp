@@ -358,38 +358,23 @@ void register_eval_kitti(CLI::App& parent) {
     check("lidar_only_parked_m", lo.parked.median_rms, 0.15, lo.parked.median_rms <= 0.15);
     check("lidar_only_median_ms", lo.median_ms, 30.0, lo.median_ms <= 30.0);
     check("lidar_only_cpu_median_ms", lo.cpu_median_ms, 30.0, lo.cpu_median_ms <= 30.0);
-    check("lio_rpe1_m_vs_lidar_only", li.rpe1.translation.rmse, lo.rpe1.translation.rmse,
-          li.rpe1.translation.rmse <= lo.rpe1.translation.rmse);
-    check("lio_rpe1_deg_vs_lidar_only", li.rpe1.rotation.rmse, lo.rpe1.rotation.rmse,
-          li.rpe1.rotation.rmse <= lo.rpe1.rotation.rmse);
-    check("lio_ape_m_vs_lidar_only", li.ape.translation.rmse, lo.ape.translation.rmse,
-          li.ape.translation.rmse <= lo.ape.translation.rmse);
-    check("lio_parked_m_vs_lidar_only", li.parked.median_rms, lo.parked.median_rms,
-          li.parked.median_rms <= lo.parked.median_rms);
-    // "LIO at least as good as LiDAR-only on every figure": the other columns of the table too.
-    check("lio_rpe10_m_vs_lidar_only", li.rpe10.translation.rmse, lo.rpe10.translation.rmse,
-          li.rpe10.translation.rmse <= lo.rpe10.translation.rmse);
-    check("lio_rpe10_deg_vs_lidar_only", li.rpe10.rotation.rmse, lo.rpe10.rotation.rmse,
-          li.rpe10.rotation.rmse <= lo.rpe10.rotation.rmse);
-    check("lio_end_drift_percent_vs_lidar_only", li.drift.percent, lo.drift.percent,
-          li.drift.percent <= lo.drift.percent);
-    // "... and better in the dropped-sweep variant".
+    // "LIO at least as good as LiDAR-only on every figure and better in the dropped-sweep
+    // variant": every column of the table, <= on the full run and < with dropped sweeps.
+    using Column = double (*)(const OdometryEval&);
+    const std::vector<std::pair<std::string, Column>> columns{
+        {"ape_m", [](const OdometryEval& e) { return e.ape.translation.rmse; }},
+        {"rpe1_m", [](const OdometryEval& e) { return e.rpe1.translation.rmse; }},
+        {"rpe1_deg", [](const OdometryEval& e) { return e.rpe1.rotation.rmse; }},
+        {"rpe10_m", [](const OdometryEval& e) { return e.rpe10.translation.rmse; }},
+        {"rpe10_deg", [](const OdometryEval& e) { return e.rpe10.rotation.rmse; }},
+        {"end_drift_percent", [](const OdometryEval& e) { return e.drift.percent; }},
+        {"parked_m", [](const OdometryEval& e) { return e.parked.median_rms; }}};
     const auto& dlo = evals.at("lidar_only/dropped");
     const auto& dli = evals.at("lio/dropped");
-    check("dropped_lio_ape_m_vs_lidar_only", dli.ape.translation.rmse, dlo.ape.translation.rmse,
-          dli.ape.translation.rmse < dlo.ape.translation.rmse);
-    check("dropped_lio_rpe1_m_vs_lidar_only", dli.rpe1.translation.rmse, dlo.rpe1.translation.rmse,
-          dli.rpe1.translation.rmse < dlo.rpe1.translation.rmse);
-    check("dropped_lio_rpe1_deg_vs_lidar_only", dli.rpe1.rotation.rmse, dlo.rpe1.rotation.rmse,
-          dli.rpe1.rotation.rmse < dlo.rpe1.rotation.rmse);
-    check("dropped_lio_rpe10_m_vs_lidar_only", dli.rpe10.translation.rmse, dlo.rpe10.translation.rmse,
-          dli.rpe10.translation.rmse < dlo.rpe10.translation.rmse);
-    check("dropped_lio_rpe10_deg_vs_lidar_only", dli.rpe10.rotation.rmse, dlo.rpe10.rotation.rmse,
-          dli.rpe10.rotation.rmse < dlo.rpe10.rotation.rmse);
-    check("dropped_lio_end_drift_percent_vs_lidar_only", dli.drift.percent, dlo.drift.percent,
-          dli.drift.percent < dlo.drift.percent);
-    check("dropped_lio_parked_m_vs_lidar_only", dli.parked.median_rms, dlo.parked.median_rms,
-          dli.parked.median_rms < dlo.parked.median_rms);
+    for (const auto& [name, column] : columns) {
+      check("lio_" + name + "_vs_lidar_only", column(li), column(lo), column(li) <= column(lo));
+      check("dropped_lio_" + name + "_vs_lidar_only", column(dli), column(dlo), column(dli) < column(dlo));
+    }
     check("lio_gnss_ape_m", lg.ape.translation.rmse, 0.5, lg.ape.translation.rmse <= 0.5);
     {
       std::vector<std::vector<std::string>> crows;
