@@ -78,7 +78,7 @@ OdometryConfig odometry_preset(std::string_view name) {
     // from up to 10 map points within 1 m, weighted by their thickness (1 cm), and 3 more
     // iterations on the sweep at 0.75 m after the 1.5 m solution. On 0000 every LiDAR-only
     // figure but the parked cars (+4 mm) improves, and LIO's APE and RPE do, for 1.7-1.9x the
-    // odometry's time (still under 30 ms a sweep on a quiet machine).
+    // odometry's time (23.5-34 ms a sweep on the slow 2-core machine, around the 30 ms floor).
     cfg.registration.max_neighbors = 10;
     cfg.registration.plane_thickness = 0.01;
     cfg.fine_registration_voxel = 0.75;
