@@ -201,6 +201,9 @@ RunOutcome execute_run(const Dataset& dataset, const RunConfig& config, const Ru
   // Files.
   write_tum(opts.out / "trajectory.tum", out.estimate);
   write_kitti_poses(opts.out / "trajectory_kitti.txt", out.estimate);
+  // The data set's reference in the estimate's frame (anchored at its first pose), for
+  // `liotrack eval traj` and other tools (evo).
+  if (!gt.empty()) write_tum(opts.out / "ground_truth.tum", gt);
   {
     std::vector<double> times;
     for (const auto& p : out.estimate) times.push_back(p.t);

@@ -28,6 +28,18 @@ TEST(RunCommand, SimulatedUrbanWritesEveryOutputAndTracksTheGroundTruth) {
   const Trajectory est = read_tum(out / "trajectory.tum");
   EXPECT_EQ(est.size(), 40u);
   const auto m = read_json(out / "metrics.json");
+  // The reference it was scored against, in the estimate's frame: `eval traj` on the two files
+  // gives metrics.json's APE (the TUM files round-trip doubles exactly).
+  ASSERT_TRUE(fs::exists(out / "ground_truth.tum"));
+  EXPECT_EQ(read_tum(out / "ground_truth.tum").size(), 40u);
+  const fs::path json = dir / "eval.json";
+  const ExeResult e = run_exe("eval traj --gt " + (out / "ground_truth.tum").string() + " --est " +
+                                  (out / "trajectory.tum").string() + " --set ape.alignment=se3 --json " +
+                                  json.string() + " -q",
+                              dir);
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NEAR(read_json(json)["ape.translation_m.rmse"].get<double>(), m["ape.translation_m.rmse"].get<double>(), 1e-9);
+  EXPECT_NEAR(read_json(json)["rpe.translation_m.rmse"].get<double>(), m["rpe.translation_m.rmse"].get<double>(), 1e-9);
   EXPECT_EQ(m["frames"].get<double>(), 40.0);
   // 4 s of simulated urban driving: measured APE 0.009 m, RPE 0.009 m/frame; the bounds are
   // ~5x that, so that the test catches a broken pipeline, not noise.
