@@ -132,18 +132,26 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   if (config_.max_frames > 0) n = std::min(n, config_.max_frames);
   info_.num_frames = n;
   if (n == 0) throw InputError(split.string(), "sequence " + sequence + " has no OXTS, sweeps or labels");
-  if (config_.timestamps == KittiTimestamps::Raw) {
+  if (config_.timestamps != KittiTimestamps::Period) {
     const std::string drive = kitti_raw_drive(sequence);
     const fs::path ts = root / "raw" / drive / "oxts" / "timestamps.txt";
     if (!drive.empty() && io_detail::is_file(ts)) {
       const auto t = read_kitti_timestamps(ts);
-      if (t.size() < n) {
+      if (t.size() < n || t.size() < 2) {
         throw InputError(ts.string(), "has " + std::to_string(t.size()) + " stamps for " + std::to_string(n) +
                                           " frames of sequence " + sequence);
       }
-      for (std::size_t i = 0; i < n; ++i) stamps_.push_back(t[i].seconds_since(t[0]));
-      for (std::size_t i = 1; i < n; ++i) {
-        if (!(stamps_[i] > stamps_[i - 1])) throw InputError(ts.string(), i + 1, "stamps must increase");
+      std::vector<double> packets;
+      for (const auto& ti : t) packets.push_back(ti.seconds_since(t[0]));
+      for (std::size_t i = 1; i < packets.size(); ++i) {
+        if (!(packets[i] > packets[i - 1])) throw InputError(ts.string(), i + 1, "stamps must increase");
+      }
+      if (config_.timestamps == KittiTimestamps::Raw) {
+        stamps_.assign(packets.begin(), packets.begin() + static_cast<std::ptrdiff_t>(n));
+      } else {
+        // The line through every stamp of the drive, so that --frames does not move it.
+        stamps_ = steady_stamps(packets, n);
+        packet_stamps_ = std::move(packets);
       }
       return;
     }
@@ -153,6 +161,27 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   }
   warn(warnings_, info_.name + ": the KITTI tracking layout has no timestamps; frame i is stamped i * " +
                       std::to_string(config_.frame_period) + " s");
+}
+
+std::vector<double> steady_stamps(const std::vector<double>& stamps, std::size_t count) {
+  const std::size_t n = stamps.size();
+  if (n < 2) throw std::invalid_argument("steady_stamps: needs at least two stamps");
+  // Centred sums keep the fit exact in double for stamps of any offset.
+  const double mean_i = 0.5 * static_cast<double>(n - 1);
+  double mean_t = 0.0;
+  for (double t : stamps) mean_t += t;
+  mean_t /= static_cast<double>(n);
+  double sxy = 0.0;
+  double sxx = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double di = static_cast<double>(i) - mean_i;
+    sxy += di * (stamps[i] - mean_t);
+    sxx += di * di;
+  }
+  const double b = sxy / sxx;
+  std::vector<double> out(count);
+  for (std::size_t i = 0; i < count; ++i) out[i] = mean_t + b * (static_cast<double>(i) - mean_i);
+  return out;
 }
 
 Frame KittiTrackingDataset::frame(std::size_t i) const {
@@ -167,11 +196,21 @@ Frame KittiTrackingDataset::frame(std::size_t i) const {
     f.cloud = load_sweep(velodyne_dir_ / numbered(i, 6, ".bin"), config_.drop_origin_points,
                          config_.derive_point_time, config_.sweep, warnings_);
   }
-  if (i < oxts_.size()) {
+  if (!packet_stamps_.empty()) {
+    // Scanner stamps: the packets whose stamps fall in (previous frame stamp, this stamp].
+    const auto end = packet_stamps_.begin() + static_cast<std::ptrdiff_t>(std::min(oxts_.size(), packet_stamps_.size()));
+    const auto first = i == 0 ? packet_stamps_.begin() : std::upper_bound(packet_stamps_.begin(), end, stamps_[i - 1]);
+    const auto last = std::upper_bound(packet_stamps_.begin(), end, f.stamp);
+    for (auto it = first; it < last; ++it) {
+      const auto j = static_cast<std::size_t>(it - packet_stamps_.begin());
+      f.imu.push_back(oxts_imu_sample(oxts_[j], *it));
+      f.gnss.push_back(oxts_gnss_fix(oxts_[j], *it));
+    }
+  } else if (i < oxts_.size()) {
     f.imu.push_back(oxts_imu_sample(oxts_[i], f.stamp));
     f.gnss.push_back(oxts_gnss_fix(oxts_[i], f.stamp));
-    f.T_world_lidar_gt = T_world_imu_[i] * calibration_.T_lidar_imu.inverse();
   }
+  if (i < oxts_.size()) f.T_world_lidar_gt = T_world_imu_[i] * calibration_.T_lidar_imu.inverse();
   if (i < labels_.size()) f.objects_gt = labels_[i];
   if (i < detections_.size()) f.detections = detections_[i];
   return f;

@@ -383,6 +383,75 @@ TEST(KittiTrackingDatasetReal, RawTimestampsWhereTheDriveIsPresent) {
   EXPECT_EQ(kitti_raw_drive("0001"), "");
 }
 
+// The least-squares line by hand: stamps 0, 0.11, 0.2, 0.31 (i mean 1.5, t mean 0.155):
+// b = sum (i - 1.5)(t - 0.155) / sum (i - 1.5)^2 = 0.51 / 5 = 0.102, a = 0.155 - 1.5 b = 0.002.
+TEST(KittiTimestamps, SteadyStampsAreTheLeastSquaresLine) {
+  const std::vector<double> t{0.0, 0.11, 0.2, 0.31};
+  const std::vector<double> s = steady_stamps(t, 6);
+  ASSERT_EQ(s.size(), 6u);
+  const double expected[6] = {0.002, 0.104, 0.206, 0.308, 0.410, 0.512};
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(s[i], expected[i], 1e-12) << i;
+  // A large offset (Unix seconds) does not cost precision.
+  std::vector<double> big = t;
+  for (double& x : big) x += 1.3e9;
+  EXPECT_NEAR(steady_stamps(big, 1)[0] - 1.3e9, 0.002, 1e-6);
+  EXPECT_THROW((void)steady_stamps({1.0}, 1), std::invalid_argument);
+}
+
+// Scanner stamps on 0000: the frames on the line through the packet stamps (period 0.10328 s,
+// measured from timestamps.txt), every OXTS packet delivered once at its own stamp in the frame
+// whose interval holds it, the ground truth still packet i's pose.
+TEST(KittiTrackingDatasetReal, ScannerTimestampsKeepThePacketsAtTheirStamps) {
+  LIOTRACK_REQUIRE_KITTI(kitti);
+  KittiDatasetConfig raw_cfg;
+  raw_cfg.timestamps = KittiTimestamps::Raw;
+  KittiDatasetConfig cfg;
+  cfg.timestamps = KittiTimestamps::Scanner;
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset raw(kitti, "0000", raw_cfg);
+  const KittiTrackingDataset ds(kitti, "0000", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  ASSERT_EQ(ds.size(), raw.size());
+  // The frames without their sweeps (the stamps, samples and poses are what is checked).
+  std::vector<Frame> f(ds.size());
+  std::vector<Frame> r(ds.size());
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    f[i] = ds.frame(i);
+    r[i] = raw.frame(i);
+    f[i].cloud = {};
+    r[i].cloud = {};
+  }
+  const double period = (f.back().stamp - f.front().stamp) / static_cast<double>(f.size() - 1);
+  EXPECT_NEAR(period, 0.10328, 5e-5);
+  std::size_t packets = 0;
+  double max_offset = 0.0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (i > 0) {
+      EXPECT_NEAR(f[i].stamp - f[i - 1].stamp, period, 1e-9);
+    }
+    max_offset = std::max(max_offset, std::abs(f[i].stamp - r[i].stamp));
+    ASSERT_TRUE(f[i].T_world_lidar_gt && r[i].T_world_lidar_gt);
+    EXPECT_LT((f[i].T_world_lidar_gt->translation() - r[i].T_world_lidar_gt->translation()).norm(), 1e-12);
+    ASSERT_EQ(f[i].imu.size(), f[i].gnss.size());
+    for (const ImuSample& s : f[i].imu) {
+      EXPECT_LE(s.t, f[i].stamp);
+      if (i > 0) {
+        EXPECT_GT(s.t, f[i - 1].stamp);
+      }
+      // The sample is one of the raw packets, at its stamp.
+      const auto same = [&](const Frame& rj) { return rj.imu[0].t == s.t && rj.imu[0].gyro == s.gyro; };
+      EXPECT_TRUE(std::any_of(r.begin(), r.end(), same)) << "frame " << i << " sample at " << s.t;
+    }
+    packets += f[i].imu.size();
+  }
+  // The packets after the last frame's stamp are not delivered; at most one is.
+  EXPECT_GE(packets + 1, ds.size());
+  EXPECT_LE(packets, ds.size());
+  // The packets are within 8 ms of the line (measured 7.7 ms).
+  EXPECT_GT(max_offset, 0.004);
+  EXPECT_LT(max_offset, 0.008);
+}
+
 TEST(KittiTrackingDataset, RawTimestampsTooFewIsAnError) {
   const auto root = testing::temp_dir();
   frame_change::write_rotating_sequence(root);  // 5 OXTS packets, sequence 0001 (no known drive)

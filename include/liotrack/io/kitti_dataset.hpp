@@ -25,12 +25,25 @@ enum class KittiDetectionSource : std::uint8_t { None, PointRcnn };
 inline constexpr EnumNames<KittiDetectionSource, 2> kKittiDetectionSourceNames{
     {{KittiDetectionSource::None, "none"}, {KittiDetectionSource::PointRcnn, "pointrcnn"}}};
 
-/// Frame stamps of the tracking layout, which has none: i * frame_period, or the packet stamps
-/// of the sequence's raw drive (<root>/raw/<date>/<drive>_sync/oxts/timestamps.txt, the
-/// sequence-to-drive table of the data README) when that folder exists (else the period, warned).
-enum class KittiTimestamps : std::uint8_t { Period, Raw };
-inline constexpr EnumNames<KittiTimestamps, 2> kKittiTimestampsNames{
-    {{KittiTimestamps::Period, "period"}, {KittiTimestamps::Raw, "raw"}}};
+/// Frame stamps of the tracking layout, which has none:
+/// - Period: i * frame_period;
+/// - Raw: the packet stamps of the sequence's raw drive (<root>/raw/<date>/<drive>_sync/oxts/
+///   timestamps.txt, the sequence-to-drive table of the data README);
+/// - Scanner: the sweeps at the scanner's steady rate, a least-squares line a + b i through
+///   every packet stamp of the raw drive, and the IMU samples and GNSS fixes at their own
+///   packet stamps, each in the frame whose interval (previous stamp, stamp] holds it. The sync
+///   packets are the 100 Hz packets nearest to the sweeps (steps of 0.100 or 0.110 s around
+///   the scanner's 0.1033 s on 0000), so their stamps are up to +-5 ms off the sweep times;
+///   the line is within 8 ms of every packet on 0000 (docs/kitti.md).
+/// Raw and Scanner fall back to the period, with a warning, when the raw drive is absent. The
+/// ground-truth pose of frame i is packet i's in every mode (the KITTI devkit's pairing).
+enum class KittiTimestamps : std::uint8_t { Period, Raw, Scanner };
+inline constexpr EnumNames<KittiTimestamps, 3> kKittiTimestampsNames{
+    {{KittiTimestamps::Period, "period"}, {KittiTimestamps::Raw, "raw"}, {KittiTimestamps::Scanner, "scanner"}}};
+
+/// The least-squares line a + b i through stamps t_i (i = 0..n-1), sampled at i = 0..count-1.
+/// Precondition: stamps.size() >= 2.
+[[nodiscard]] std::vector<double> steady_stamps(const std::vector<double>& stamps, std::size_t count);
 
 struct KittiDatasetConfig {
   std::string split = "training";                     ///< folder under the tracking root
@@ -41,7 +54,7 @@ struct KittiDatasetConfig {
   bool drop_origin_points = true;  ///< drop the all-zero records (one ends every KITTI sweep)
   std::size_t max_frames = 0;      ///< 0 = all
   double frame_period = 0.1;       ///< s, stamp spacing (the tracking layout has no timestamps)
-  KittiTimestamps timestamps = KittiTimestamps::Period;  ///< raw: the raw drive's OXTS stamps when present
+  KittiTimestamps timestamps = KittiTimestamps::Period;  ///< see KittiTimestamps
   KittiSweepConfig sweep;
 
   template <class V>
@@ -53,7 +66,10 @@ struct KittiDatasetConfig {
     v("drop_origin_points", drop_origin_points, "drop points at the origin");
     v("max_frames", max_frames, "frames to use, 0 = all");
     v("frame_period", frame_period, "s, spacing of the frame stamps");
-    v("timestamps", timestamps, "period|raw (the raw drive's OXTS stamps when present)", kKittiTimestampsNames);
+    v("timestamps", timestamps,
+      "period|raw|scanner (raw: the raw drive's OXTS packet stamps; scanner: sweeps at the scanner's steady rate "
+      "fitted to them, IMU and GNSS at the packet stamps)",
+      kKittiTimestampsNames);
     v("sweep", sweep, "scan pattern for the derived time");
   }
   void validate() const;
@@ -86,7 +102,8 @@ class KittiTrackingDataset : public Dataset {
   std::filesystem::path velodyne_dir_;
   std::vector<OxtsPacket> oxts_;
   std::vector<SE3> T_world_imu_;
-  std::vector<double> stamps_;  ///< raw stamps (timestamps = raw), else empty
+  std::vector<double> stamps_;         ///< frame stamps (timestamps = raw, scanner), else empty
+  std::vector<double> packet_stamps_;  ///< OXTS packet stamps (timestamps = scanner), else empty
   std::vector<std::vector<Object3D>> labels_;
   std::vector<std::vector<Object3D>> detections_;
 };
