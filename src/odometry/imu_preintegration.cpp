@@ -8,6 +8,8 @@ namespace liotrack {
 void ImuNoiseConfig::validate() const {
   const auto positive = [](double x) { return std::isfinite(x) && x > 0.0; };
   require(positive(gyro_noise), "gyro_noise", "must be > 0");
+  require(positive(gyro_noise_scale.x()) && positive(gyro_noise_scale.y()) && positive(gyro_noise_scale.z()),
+          "gyro_noise_scale", "must be > 0 on every axis");
   require(positive(accel_noise), "accel_noise", "must be > 0");
   require(positive(gyro_bias_walk), "gyro_bias_walk", "must be > 0");
   require(positive(accel_bias_walk), "accel_bias_walk", "must be > 0");
@@ -76,9 +78,9 @@ void ImuPreintegration::step(const Measurement& m) {
   Ba.block<3, 3>(6, 0) = 0.5 * Rm * dt2;
   // Discrete noise: Cov(eta_d) = Cov(eta) / dt (Forster Sec. IV-A). The noise enters with a
   // minus sign (measurement = truth + noise); the sign does not matter for the covariance.
-  const double qg = noise_.gyro_noise * noise_.gyro_noise / dt;
+  const Vec3 qg = (noise_.gyro_noise * noise_.gyro_noise_scale).array().square() / dt;
   const double qa = noise_.accel_noise * noise_.accel_noise / dt;
-  cov_ = A * cov_ * A.transpose() + qg * Bg * Bg.transpose() + qa * Ba * Ba.transpose();
+  cov_ = A * cov_ * A.transpose() + Bg * qg.asDiagonal() * Bg.transpose() + qa * Ba * Ba.transpose();
 
   const Mat3 J_Rm_bg = dRhT * J_R_bg_ - 0.5 * Jr_half * dt;
   J_p_ba_ += J_v_ba_ * dt - 0.5 * Rm * dt2;

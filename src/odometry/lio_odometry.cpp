@@ -32,6 +32,8 @@ struct WindowState {
   bool keyframe = false;
   std::optional<ImuPreintegration> pre;  // LIO: from the previous window state
   FactorId imu_factor = 0;
+  double imu_end = 0.0;        // last IMU sample time when `pre` was integrated (s)
+  double imu_inflation = 1.0;  // covariance factor applied to `pre` for IMU gaps
 };
 
 enum class Phase : std::uint8_t { LidarOnly, Lio };
@@ -138,6 +140,28 @@ struct LioOdometry::Impl {
     for (const WindowState& s : window) remove_state(s);
     window.clear();
   }
+  // An IMU that lags the LiDAR (its sample after a sweep arrives with the next one, as with
+  // KITTI's packets on the scanner's stamps) left the end of the newest state's interval on a
+  // held reading. Once later samples are in, its preintegration is redone from the buffer over
+  // the same interval, with the same bias and gap inflation, and its factor replaced.
+  void refresh_newest_imu_factor() {
+    if (window.size() < 2) return;
+    WindowState& s = window.back();
+    if (!s.pre || s.imu_end >= s.t - 1e-6 || imu.empty() || imu.back_time() <= s.imu_end) return;
+    const WindowState& prev = window[window.size() - 2];
+    if (imu.front_time() > prev.t) return;  // the start has left the buffer
+    ImuPreintegration pre(cfg.imu, s.pre->bias());
+    imu.integrate(pre, prev.t, s.t);
+    if (s.imu_inflation != 1.0) pre.inflate_covariance(s.imu_inflation);
+    s.pre = std::move(pre);
+    s.imu_end = imu.back_time();
+    smoother.remove_factor(s.imu_factor);
+    s.imu_factor = smoother.add_factor(std::make_shared<ImuFactor>(*s.pre, gravity),
+                                       {state_block(prev.index, "pose"), state_block(prev.index, "vel"),
+                                        state_block(prev.index, "bias"), state_block(s.index, "pose"),
+                                        state_block(s.index, "vel")});
+  }
+
   void marginalize_oldest() {
     const WindowState& s = window.front();
     std::vector<std::string> names;
@@ -411,11 +435,15 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     t_min = std::min(t_min, static_cast<double>(t));
     t_max = std::max(t_max, static_cast<double>(t));
   }
+  double step_imu_end = 0.0;
+  double step_inflation = 1.0;
   if (phase == Phase::Lio) {
+    refresh_newest_imu_factor();
     const WindowState& newest = window.back();
     const NavState xn = nav(newest);
     pre_step.emplace(cfg.imu, xn.bias);
     imu.integrate(*pre_step, newest.t, f.stamp);
+    step_imu_end = imu.back_time();
     // The longest stretch without samples in the interval, including the end of the interval
     // when the IMU lags behind the sweep (its last reading is then held).
     const double gap = std::max(imu.max_gap(newest.t, f.stamp), f.stamp - imu.back_time());
@@ -425,7 +453,8 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
          << " s: its readings are interpolated across and the factor is weakened";
       warn(os.str());
       const double s = 1.0 + gap / cfg.max_imu_gap;
-      pre_step->inflate_covariance(s * s);
+      step_inflation = s * s;
+      pre_step->inflate_covariance(step_inflation);
     }
     x_pred = pre_step->predict(xn, gravity);
     T_pred_wl = x_pred.T_world_body * T_body_lidar;
@@ -565,11 +594,13 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     add_gnss_factors(k, fixes);
   } else {
     std::optional<ImuPreintegration> pre_total = pre_step;
+    double inflation = step_inflation;
     if (!window.back().keyframe) {
       if (pre_total && window.back().pre) {
         ImuPreintegration merged = *window.back().pre;
         merged.append(*pre_total);
         pre_total = std::move(merged);
+        inflation = std::max(inflation, window.back().imu_inflation);
       }
       remove_state(window.back());
       window.pop_back();
@@ -592,6 +623,8 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
       smoother.add_factor(std::make_shared<BiasRandomWalkFactor>(pre_total->delta_t(), cfg.imu),
                           {state_block(prev.index, "bias"), state_block(k, "bias")});
       s.pre = std::move(pre_total);
+      s.imu_end = step_imu_end;
+      s.imu_inflation = inflation;
     } else {
       smoother.add_pose_block(state_block(k, "pose"), T_init_wl);
       smoother.add_vector_block(state_block(k, "twist"), twist(prev));

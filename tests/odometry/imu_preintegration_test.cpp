@@ -108,11 +108,14 @@ TEST(ImuPreintegration, BiasJacobiansMatchReintegration) {
   EXPECT_LT(e1, 0.02 * u1);
 }
 
-TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
+// Integrates 4000 noisy copies of an analytic drive and compares the sample covariance of the
+// deltas with the propagated one; `gyro_scale` sets the gyro's density per axis.
+void expect_covariance_matches_monte_carlo(const Vec3& gyro_scale) {
   AnalyticTrajectory traj;
   traj.yaw_rate = 0.5;
   ImuNoiseConfig noise;
   noise.gyro_noise = 0.01;
+  noise.gyro_noise_scale = gyro_scale;
   noise.accel_noise = 0.1;
   const double dt = 0.01;
   const int steps = 50;
@@ -121,7 +124,7 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
   const int runs = 4000;
   std::vector<Eigen::Matrix<double, 9, 1>> errors;
   errors.reserve(runs);
-  const double sg = noise.gyro_noise / std::sqrt(dt);
+  const Vec3 sg = noise.gyro_noise * gyro_scale / std::sqrt(dt);
   const double sa = noise.accel_noise / std::sqrt(dt);
   for (int r = 0; r < runs; ++r) {
     ImuPreintegration noisy(noise);
@@ -129,7 +132,7 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
       const ImuSample s = traj.imu((k + 0.5) * dt);
       const Vec3 na(n01(rng()), n01(rng()), n01(rng()));
       const Vec3 ng(n01(rng()), n01(rng()), n01(rng()));
-      noisy.integrate(s.acc + sa * na, s.gyro + sg * ng, dt);
+      noisy.integrate(s.acc + sa * na, s.gyro + sg.cwiseProduct(ng), dt);
     }
     Eigen::Matrix<double, 9, 1> e;
     // Forster's error definitions: dR_meas = dR Exp(dphi), dv_meas = dv + ddv, ...
@@ -155,6 +158,30 @@ TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) {
   }
 }
 
+TEST(ImuPreintegration, CovarianceMatchesMonteCarlo) { expect_covariance_matches_monte_carlo(Vec3::Ones()); }
+
+// Per-axis gyro densities (x 3 times, z a third of gyro_noise): the rotation block's diagonal
+// follows them (the drive turns about z, so the axes stay nearly apart) and the rest still
+// matches the samples.
+TEST(ImuPreintegration, PerAxisGyroNoiseMatchesMonteCarlo) {
+  expect_covariance_matches_monte_carlo(Vec3(3.0, 1.0, 1.0 / 3.0));
+  ImuNoiseConfig iso;
+  ImuNoiseConfig axes;
+  axes.gyro_noise_scale = Vec3(3.0, 1.0, 1.0 / 3.0);
+  ImuPreintegration a(iso);
+  ImuPreintegration b(axes);
+  for (int k = 0; k < 10; ++k) {
+    a.integrate(Vec3(0, 0, 9.81), Vec3::Zero(), 0.01);
+    b.integrate(Vec3(0, 0, 9.81), Vec3::Zero(), 0.01);
+  }
+  // No rotation: the rotation variance is (sigma s_a)^2 * T per axis, T = 0.1 s.
+  for (int i = 0; i < 3; ++i) {
+    const double s = axes.gyro_noise_scale[i];
+    EXPECT_NEAR(b.covariance()(i, i), s * s * a.covariance()(i, i), 1e-15);
+    EXPECT_NEAR(a.covariance()(i, i), iso.gyro_noise * iso.gyro_noise * 0.1, 1e-15);
+  }
+}
+
 TEST(ImuPreintegration, AppendEqualsOneIntegration) {
   AnalyticTrajectory traj;
   const ImuBiasEstimate b{Vec3(0.01, 0, 0), Vec3(0, 0.001, 0)};
@@ -176,6 +203,9 @@ TEST(ImuPreintegration, RejectsBadInput) {
   ImuNoiseConfig bad;
   bad.gyro_noise = -1.0;
   EXPECT_THROW(ImuPreintegration{bad}, ConfigError);
+  ImuNoiseConfig bad_axis;
+  bad_axis.gyro_noise_scale = Vec3(1.0, 0.0, 1.0);
+  EXPECT_THROW(ImuPreintegration{bad_axis}, ConfigError);
 }
 
 }  // namespace

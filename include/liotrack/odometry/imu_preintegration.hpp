@@ -25,6 +25,9 @@ using Mat9 = Eigen::Matrix<double, 9, 9>;
 
 struct ImuNoiseConfig {
   double gyro_noise = 2e-3;        ///< rad/s/sqrt(Hz), gyro white-noise density
+  /// Factors on gyro_noise per IMU axis (x, y, z): the density of axis a is gyro_noise * s_a.
+  /// KITTI's 10 Hz rates alias the body's vibration about x and y, not its turning about z.
+  Vec3 gyro_noise_scale = Vec3::Ones();
   double accel_noise = 2e-2;       ///< m/s^2/sqrt(Hz), accelerometer white-noise density
   double gyro_bias_walk = 2e-5;    ///< rad/s^2/sqrt(Hz), gyro bias random walk
   double accel_bias_walk = 2e-4;   ///< m/s^3/sqrt(Hz), accelerometer bias random walk
@@ -33,6 +36,7 @@ struct ImuNoiseConfig {
   template <class V>
   void fields(V& v) {
     v("gyro_noise", gyro_noise, "rad/s/sqrt(Hz), gyro white noise density");
+    v("gyro_noise_scale", gyro_noise_scale, "factors on gyro_noise per IMU axis (x, y, z)");
     v("accel_noise", accel_noise, "m/s^2/sqrt(Hz), accelerometer white noise density");
     v("gyro_bias_walk", gyro_bias_walk, "rad/s^2/sqrt(Hz), gyro bias random walk");
     v("accel_bias_walk", accel_bias_walk, "m/s^3/sqrt(Hz), accelerometer bias random walk");
