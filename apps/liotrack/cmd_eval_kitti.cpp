@@ -78,6 +78,10 @@ json odometry_json(const OdometryEval& e) {
               {"end_drift_m", e.drift.translation},
               {"path_m", e.estimate.path_length()},
               {"parked_m", e.parked.median_rms},
+              {"scanner_reference", {{"rpe1_m", e.rpe1_scanner.translation.rmse},
+                                     {"rpe1_deg", e.rpe1_scanner.rotation.rmse},
+                                     {"rpe10_m", e.rpe10_scanner.translation.rmse},
+                                     {"rpe10_deg", e.rpe10_scanner.rotation.rmse}}},
               {"parked_tracks", e.parked.tracks},
               {"time_median_ms", e.median_ms},
               {"time_p95_ms", e.p95_ms},
@@ -206,14 +210,26 @@ void register_eval_kitti(CLI::App& parent) {
     if (!tracking_ds.info().has_lidar) throw InputError((root / "training/velodyne" / seq).string(), "no sweeps");
     // The same sequence stamped with its raw drive's OXTS packet times (KittiTimestamps::Raw).
     std::unique_ptr<KittiTrackingDataset> raw_ds;
+    std::unique_ptr<KittiTrackingDataset> scanner_ds;  // sweeps on the scanner's steady stamps
     std::vector<double> raw_stamps;
+    // The OXTS poses at the scanner's time of each sweep (docs/kitti.md, "The reference's timing").
+    std::vector<std::optional<SE3>> scanner_gt;
     const std::string drive = kitti_raw_drive(seq);
     if (const fs::path ts = root / "raw" / drive / "oxts" / "timestamps.txt"; !drive.empty() && fs::is_regular_file(ts)) {
       KittiDatasetConfig rc = kc;
       rc.timestamps = KittiTimestamps::Raw;
       raw_ds = std::make_unique<KittiTrackingDataset>(root, seq, rc, warnings);
+      rc.timestamps = KittiTimestamps::Scanner;
+      scanner_ds = std::make_unique<KittiTrackingDataset>(root, seq, rc, warnings);
       const auto t = read_kitti_timestamps(ts);
-      for (std::size_t i = 0; i < std::min(t.size(), raw_ds->size()); ++i) raw_stamps.push_back(t[i].seconds_since(t[0]));
+      std::vector<double> all;
+      for (const auto& ti : t) all.push_back(ti.seconds_since(t[0]));
+      for (std::size_t i = 0; i < std::min(t.size(), raw_ds->size()); ++i) raw_stamps.push_back(all[i]);
+      Trajectory oxts_packets;
+      for (std::size_t i = 0; i < raw_stamps.size() && i < raw_ds->imu_poses().size(); ++i) {
+        oxts_packets.push_back(raw_stamps[i], raw_ds->imu_poses()[i] * raw_ds->calibration().T_lidar_imu.inverse());
+      }
+      for (double s : steady_stamps(all, raw_stamps.size())) scanner_gt.push_back(oxts_packets.at(s));
     } else {
       spdlog::warn("eval kitti: no raw drive of sequence {} under {}: rows with raw stamps skipped", seq,
                    (root / "raw").string());
@@ -245,6 +261,12 @@ void register_eval_kitti(CLI::App& parent) {
       cases.push_back({"lidar_only/" + sk, "LiDAR-only, " + sl, ds, mode_cfg(OdometryMode::LidarOnly, false), true});
       cases.push_back({"lio/" + sk, "LIO, " + sl, ds, mode_cfg(OdometryMode::Lio, false), true});
       cases.push_back({"lio_gnss/" + sk, "LIO + GNSS, " + sl, ds, mode_cfg(OdometryMode::Lio, true), true});
+    }
+    // The sweeps on the scanner's steady stamps, the IMU at its packet stamps.
+    if (scanner_ds) {
+      cases.push_back({"lidar_only/scanner_stamps", "LiDAR-only, scanner stamps", scanner_ds.get(),
+                       mode_cfg(OdometryMode::LidarOnly, false), false});
+      cases.push_back({"lio/scanner_stamps", "LIO, scanner stamps", scanner_ds.get(), mode_cfg(OdometryMode::Lio, false), false});
     }
     // De-skew check: per-point times derived from the azimuth, de-skew on.
     KittiDatasetConfig kc_time = kc;
@@ -279,6 +301,7 @@ void register_eval_kitti(CLI::App& parent) {
     }
     std::map<std::string, OdometryEval> evals;
     std::vector<std::vector<std::string>> rows;
+    std::vector<std::vector<std::string>> scanner_rows;
     std::vector<double> speeds;
     for (const auto& p : tracking_ds.oxts()) speeds.push_back(std::sqrt(p.vf * p.vf + p.vl * p.vl + p.vu * p.vu));
     speeds.resize(std::min(speeds.size(), tracking_ds.size()));
@@ -303,10 +326,17 @@ void register_eval_kitti(CLI::App& parent) {
     };
     for (const Case& c : cases) {
       spdlog::info("eval kitti: odometry {} ({} sweeps)", c.label, c.ds->size());
-      OdometryEval e = evaluate_odometry(c.label, *c.ds, c.config, warnings);
+      // The scanner-time reference pairs by stamp, so not with the i x 0.1 s stamps.
+      const bool period_stamps = c.key.ends_with("tracking_stamps") || !raw_ds;
+      OdometryEval e = evaluate_odometry(c.label, *c.ds, c.config, warnings, period_stamps ? nullptr : &scanner_gt);
       J["odometry"][c.key] = odometry_json(e);
       J["odometry"][c.key]["label"] = c.label;
       rows.push_back(odometry_row(c.label, e));
+      if (!e.reference_scanner.empty()) {
+        scanner_rows.push_back({c.label, fmt_num(e.rpe1_scanner.translation.rmse, 4), fmt_num(e.rpe1_scanner.rotation.rmse, 4),
+                                fmt_num(e.rpe10_scanner.translation.rmse, 3), fmt_num(e.rpe10_scanner.rotation.rmse, 3),
+                                fmt_num(e.rpe1.translation.rmse, 4), fmt_num(e.rpe1.rotation.rmse, 4)});
+      }
       if (c.full) add_speed(c.key, e.estimate);
       evals.emplace(c.key, std::move(e));
     }
@@ -343,6 +373,14 @@ void register_eval_kitti(CLI::App& parent) {
       }
       md += "Per-frame travelled distance against the OXTS speed x period (RMS, m):\n\n";
       md += markdown({"trajectory", "packet stamps", "mean measured period", "0.1 s"}, srows) + "\n";
+    }
+    if (!scanner_rows.empty()) {
+      md += "RPE against the OXTS poses at the scanner's times (the packet poses interpolated to the sweeps' steady "
+            "stamps; the packets are up to 8 ms off them):\n\n";
+      md += markdown({"mode", "RPE/1 m", "RPE/1 deg", "RPE/10 m", "RPE/10 deg", "RPE/1 m, packet poses",
+                      "RPE/1 deg, packet poses"},
+                     scanner_rows) +
+            "\n";
     }
 
     // Floors of the issue (evaluated on the primary stamps).

@@ -114,7 +114,7 @@ ParkedCarResult parked_car_consistency(const std::vector<std::vector<Object3D>>&
 }
 
 OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset, const OdometryConfig& config,
-                               const WarningSink& warnings) {
+                               const WarningSink& warnings, const std::vector<std::optional<SE3>>* scanner_gt) {
   OdometryEval e;
   e.name = name;
   LioOdometry odometry(config, dataset.calibration(), warnings);
@@ -145,6 +145,11 @@ OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset, 
         e.reference.push_back(frame.stamp, *T_est_gt * *frame.T_world_lidar_gt);
       }
     }
+    // RPE does not depend on the reference's world, so these stay in the OXTS world.
+    if (scanner_gt && frame.index < scanner_gt->size() && (*scanner_gt)[frame.index] &&
+        (e.reference_scanner.empty() || frame.stamp > e.reference_scanner.poses().back().t)) {
+      e.reference_scanner.push_back(frame.stamp, *(*scanner_gt)[frame.index]);
+    }
   }
   e.sweeps = dataset.size();
   e.lio_fraction = e.sweeps ? static_cast<double>(lio) / static_cast<double>(e.sweeps) : 0.0;
@@ -164,6 +169,12 @@ OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset, 
     rpe.delta = 10.0;
     if (e.reference.size() > 10) e.rpe10 = evaluate_rpe(e.reference, e.estimate, rpe);
     e.drift = evaluate_end_drift(e.reference, e.estimate);
+  }
+  if (e.reference_scanner.size() > 10) {
+    RpeConfig rpe;
+    e.rpe1_scanner = evaluate_rpe(e.reference_scanner, e.estimate, rpe);
+    rpe.delta = 10.0;
+    e.rpe10_scanner = evaluate_rpe(e.reference_scanner, e.estimate, rpe);
   }
   return e;
 }

@@ -74,6 +74,9 @@ struct OdometryEval {
   RpeResult rpe1, rpe10;            ///< per 1 and per 10 frames (of the sweeps that were processed)
   EndDriftResult drift;
   ParkedCarResult parked;
+  /// Against the OXTS poses at the scanner's times (evaluate_odometry's `scanner_gt`), when given.
+  Trajectory reference_scanner;
+  RpeResult rpe1_scanner, rpe10_scanner;
   double median_ms = 0.0, p95_ms = 0.0;  ///< LioOdometry::process() per sweep (wall)
   double cpu_median_ms = 0.0, cpu_p95_ms = 0.0;  ///< the same in process CPU time
   PointCloud map;                   ///< the local map at the end
@@ -83,8 +86,12 @@ struct OdometryEval {
 /// parked-car consistency moves each frame's labels with the estimated pose of that frame's
 /// sweep (the pose `estimate` holds at the frame's stamp); frames whose sweep was skipped
 /// (OdometryStatus::Skipped) and frames left out of `dataset` (dropped sweeps) contribute none.
+/// `scanner_gt`, when given, holds per frame index the ground truth at the scanner's time of
+/// that sweep (the OXTS packet poses interpolated to steady_stamps()); rpe1_scanner and
+/// rpe10_scanner score the estimate against it (each pose kept at its frame's stamp).
 [[nodiscard]] OdometryEval evaluate_odometry(const std::string& name, const Dataset& dataset,
-                                             const OdometryConfig& config, const WarningSink& warnings);
+                                             const OdometryConfig& config, const WarningSink& warnings,
+                                             const std::vector<std::optional<SE3>>* scanner_gt = nullptr);
 
 /// The per-frame travelled distance of a trajectory against the OXTS speed times a period:
 /// RMS over consecutive frames of | |p_{i+1} - p_i| - 0.5 (|v_i| + |v_{i+1}|) dt_i |, with

@@ -213,7 +213,8 @@ TEST(EvalKitti, ReducedRunOnKitti0000) {
   const auto& odo = j["odometry"];
   for (const char* k : {"lidar_only/tracking_stamps", "lio/tracking_stamps", "lio_gnss/tracking_stamps",
                         "lidar_only/raw_stamps", "lio/raw_stamps", "lio_gnss/raw_stamps", "lidar_only_deskew/primary",
-                        "lidar_only/dropped", "lio/dropped", "lio_gnss/dropped"}) {
+                        "lidar_only/dropped", "lio/dropped", "lio_gnss/dropped", "lidar_only/scanner_stamps",
+                        "lio/scanner_stamps"}) {
     ASSERT_TRUE(odo.contains(k)) << k;
   }
   const auto& lo = odo["lidar_only/raw_stamps"];
@@ -233,6 +234,17 @@ TEST(EvalKitti, ReducedRunOnKitti0000) {
   EXPECT_LE(lio["rpe1_m"].get<double>(), lo["rpe1_m"].get<double>());
   EXPECT_LT(lio["rpe1_deg"].get<double>(), 0.1);
   EXPECT_LT(odo["lio_gnss/raw_stamps"]["ape_m"].get<double>(), 0.5);
+  // The reference's timing (docs/kitti.md): the OXTS packets are up to 8 ms off the sweeps, and
+  // against the packet poses interpolated to the scanner's times LiDAR-only is closer than
+  // against the packet poses themselves (measured 0.0313 m / 0.0617 deg against 0.0340 m /
+  // 0.0761 deg on these 30 sweeps; 0.0290 / 0.0433 against 0.0351 / 0.0646 on all 154). The
+  // rows stamped i x 0.1 s cannot pair with it and have no such figure.
+  const auto& lo_sr = lo["scanner_reference"];
+  EXPECT_LT(lo_sr["rpe1_m"].get<double>(), lo["rpe1_m"].get<double>());
+  EXPECT_LT(lo_sr["rpe1_deg"].get<double>(), 0.9 * lo["rpe1_deg"].get<double>());
+  EXPECT_TRUE(odo["lidar_only/tracking_stamps"]["scanner_reference"]["rpe1_m"].is_null());
+  EXPECT_EQ(odo["lidar_only/scanner_stamps"]["sweeps"].get<int>(), 30);
+  EXPECT_LT(odo["lidar_only/scanner_stamps"]["scanner_reference"]["rpe1_deg"].get<double>(), 0.9 * lo["rpe1_deg"].get<double>());
   // 5 runs of 3 dropped out of 30 (starts 5, 10, 15, 20, 25).
   EXPECT_EQ(j["dropped_frames"].get<int>(), 15);
   EXPECT_EQ(odo["lio/dropped"]["sweeps"].get<int>(), 15);
