@@ -344,6 +344,66 @@ TEST(LioOdometryBadInput, AnImuGapIsWarnedAndTheRunStaysAccurate) {
   EXPECT_LT(frame_errors(frames, r.poses).trans_rmse, 0.01);
 }
 
+// RMS rotation error (rad) of the relative poses between consecutive states of the smoothed
+// window, after each sweep from `from` on, leaving out the newest state (its IMU interval may
+// still end on a held reading). `truth` gives the ground truth per frame index.
+double window_rotation_rmse(const std::vector<Frame>& frames, const std::vector<Frame>& truth, const SE3& T_body_lidar,
+                            std::size_t from, const OdometryConfig& cfg) {
+  Calibration calib;
+  calib.T_lidar_imu = T_body_lidar.inverse();
+  LioOdometry odom(cfg, calib);
+  double sq = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    (void)odom.process(frames[k]);
+    if (k < from) continue;
+    std::vector<std::size_t> states;
+    for (std::size_t j = k > 30 ? k - 30 : 0; j < k; ++j) {
+      if (odom.smoother().has_block(LioOdometry::state_block(j, "pose"))) states.push_back(j);
+    }
+    for (std::size_t i = 0; i + 1 < states.size(); ++i) {
+      const SE3 Ta = odom.smoother().pose(LioOdometry::state_block(states[i], "pose")) * T_body_lidar;
+      const SE3 Tb = odom.smoother().pose(LioOdometry::state_block(states[i + 1], "pose")) * T_body_lidar;
+      const SE3 dg = truth[states[i]].T_world_lidar_gt->inverse() * *truth[states[i + 1]].T_world_lidar_gt;
+      sq += (dg.inverse() * (Ta.inverse() * Tb)).so3().log().squaredNorm();
+      ++n;
+    }
+  }
+  return n ? std::sqrt(sq / n) : 1.0;
+}
+
+// An IMU that lags the LiDAR: the samples of the last `lag` of each interval arrive with the
+// next sweep (KITTI's packets on the scanner's stamps, a bag whose IMU trails the LiDAR), under
+// motion whose rate changes fast. The newest state's preintegration is redone once they are
+// in, which brings the window's relative rotations back toward those of the IMU on time.
+TEST(LioOdometry, ALaggingImuIsRedoneInTheWindow) {
+  SequenceSpec s;
+  s.trajectory.v0 = Vec3(8.0, 0.0, 0.0);
+  s.trajectory.amp = Vec3(2.0, 1.5, 0.2);
+  s.trajectory.freq = Vec3(1.5, 2.0, 3.0);
+  s.trajectory.rpy_amp = Vec3(0.08, 0.08, 0.5);
+  s.trajectory.rpy_freq = Vec3(4.0, 3.5, 2.5);
+  s.frames = 50;
+  const std::vector<Frame> on_time = make_sequence(s);
+  const double lag = 0.045;
+  std::vector<Frame> lagging = on_time;
+  std::size_t moved = 0;
+  for (std::size_t k = 0; k + 1 < lagging.size(); ++k) {
+    auto& imu = lagging[k].imu;
+    const auto late = std::find_if(imu.begin(), imu.end(), [&](const ImuSample& x) { return x.t > lagging[k].stamp - lag; });
+    moved += static_cast<std::size_t>(imu.end() - late);
+    lagging[k + 1].imu.insert(lagging[k + 1].imu.begin(), late, imu.end());
+    imu.erase(late, imu.end());
+  }
+  ASSERT_GT(moved, 4 * on_time.size());
+  const double a = window_rotation_rmse(on_time, on_time, s.T_body_lidar, 20, lio_config());
+  const double b = window_rotation_rmse(lagging, on_time, s.T_body_lidar, 20, lio_config());
+  // Measured: 0.00057 rad on time, 0.00107 lagging (0.00154 without the redo, built with it
+  // switched off). What is left is the de-skew and the map insertion of each sweep, which use
+  // the held reading when the sweep is processed.
+  EXPECT_LT(b, 2.2 * a);
+}
+
 TEST(LioOdometryBadInput, AnImuThatStartsLateIsWarnedAndInitialisedLater) {
   std::vector<Frame> frames(smooth_frames().begin(), smooth_frames().begin() + 30);
   for (int i = 0; i < 8; ++i) frames[i].imu.clear();
