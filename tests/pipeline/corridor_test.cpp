@@ -127,11 +127,12 @@ TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
   cfg.ground_margin = 0.25;
   EXPECT_EQ(CorridorFilter(cfg).filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}),
             (std::vector<std::uint8_t>{0, 0, 0, 0, 0, 1, 0}));
-  // The map's filter (for_map) takes map_ground_margin (default 0) instead: the first rule.
-  EXPECT_EQ(cfg.map_ground_margin, 0.0);
+  // The map's filter (for_map) takes map_ground_margin (default 0.05 m) instead: no low point
+  // here is within 0.05 m of the footprint, so the first rule.
+  EXPECT_EQ(cfg.map_ground_margin, 0.05);
   EXPECT_EQ(CorridorFilter(cfg).for_map().filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}), keep_expected);
   EXPECT_EQ(CorridorFilter(cfg).for_map().filter_map(pts, times, std::vector<ObjectCorridor>{c}), removed_expected);
-  EXPECT_EQ(CorridorFilter(cfg).for_map().config().ground_margin, 0.0);
+  EXPECT_EQ(CorridorFilter(cfg).for_map().config().ground_margin, 0.05);
   cfg.ground_margin = 0.0;
 
   // Clearance 0: the ring from the box's bottom up (the points at z = 0 go, the side point

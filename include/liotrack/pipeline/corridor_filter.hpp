@@ -38,8 +38,9 @@ struct CorridorConfig {
   double ground_clearance = 0.1;
   double ground_margin = 0.2;  ///< m, footprint growth within which low points are still removed (registration input)
   /// m, the same for the map (its online flags and the offline filter): the ground next to a
-  /// vehicle is static structure the map keeps, while registration loses nothing by leaving it out.
-  double map_ground_margin = 0.0;
+  /// vehicle is static structure the map keeps, while registration loses nothing by leaving it
+  /// out; 5 cm still takes the feet and wheels just outside a noisy footprint (docs/lio_track.md).
+  double map_ground_margin = 0.05;
   double time_margin = 0.1;    ///< s, boxes also grow by |v| times this along their axes
   double max_coast = 0.5;      ///< s, online: tracks not updated for longer are not used
   double max_extrapolation = 1.0;   ///< s, offline: a corridor reaches this far before/after its ends (CLAV)
