@@ -326,7 +326,8 @@ void register_eval_kitti(CLI::App& parent) {
     };
     for (const Case& c : cases) {
       spdlog::info("eval kitti: odometry {} ({} sweeps)", c.label, c.ds->size());
-      // The scanner-time reference pairs by stamp, so not with the i x 0.1 s stamps.
+      // The scanner-time reference is about timing: the rows stamped i x 0.1 s (whose
+      // intervals are wrong anyway) are not scored against it.
       const bool period_stamps = c.key.ends_with("tracking_stamps") || !raw_ds;
       OdometryEval e = evaluate_odometry(c.label, *c.ds, c.config, warnings, period_stamps ? nullptr : &scanner_gt);
       J["odometry"][c.key] = odometry_json(e);

@@ -137,16 +137,20 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
     const fs::path ts = root / "raw" / drive / "oxts" / "timestamps.txt";
     if (!drive.empty() && io_detail::is_file(ts)) {
       const auto t = read_kitti_timestamps(ts);
-      if (t.size() < n || t.size() < 2) {
+      const bool scanner = config_.timestamps == KittiTimestamps::Scanner;
+      if (t.size() < n) {
         throw InputError(ts.string(), "has " + std::to_string(t.size()) + " stamps for " + std::to_string(n) +
                                           " frames of sequence " + sequence);
       }
+      if (scanner && t.size() < 2) throw InputError(ts.string(), "scanner stamps need at least 2 stamps");
       std::vector<double> packets;
       for (const auto& ti : t) packets.push_back(ti.seconds_since(t[0]));
-      for (std::size_t i = 1; i < packets.size(); ++i) {
+      // The stamps in use must increase: the frames' (raw), every packet's (scanner).
+      const std::size_t checked = scanner ? packets.size() : n;
+      for (std::size_t i = 1; i < checked; ++i) {
         if (!(packets[i] > packets[i - 1])) throw InputError(ts.string(), i + 1, "stamps must increase");
       }
-      if (config_.timestamps == KittiTimestamps::Raw) {
+      if (!scanner) {
         stamps_.assign(packets.begin(), packets.begin() + static_cast<std::ptrdiff_t>(n));
       } else {
         // The line through every stamp of the drive, so that --frames does not move it.

@@ -32,8 +32,7 @@ struct WindowState {
   bool keyframe = false;
   std::optional<ImuPreintegration> pre;  // LIO: from the previous window state
   FactorId imu_factor = 0;
-  double imu_end = 0.0;        // last IMU sample time when `pre` was integrated (s)
-  double imu_inflation = 1.0;  // covariance factor applied to `pre` for IMU gaps
+  double imu_end = 0.0;  // last IMU sample time when `pre` was integrated (s)
 };
 
 enum class Phase : std::uint8_t { LidarOnly, Lio };
@@ -83,6 +82,7 @@ struct LioOdometry::Impl {
   double last_init_warning = -1e300;
   bool warned_no_time = false;
   bool warned_gnss_attitude = false;
+  bool warned_gnss_offset = false;
   bool warned_dense_fallback = false;
   bool imu_seen = false;
   std::optional<double> first_lidar_stamp;
@@ -140,10 +140,31 @@ struct LioOdometry::Impl {
     for (const WindowState& s : window) remove_state(s);
     window.clear();
   }
+  // The covariance factor of an IMU interval [t0, t1] for its longest stretch without samples
+  // (the end included, when the IMU lags behind t1 and its last reading is held): 1 up to
+  // max_imu_gap, (1 + gap / max_imu_gap)^2 beyond.
+  [[nodiscard]] double imu_gap_inflation(double t0, double t1) const {
+    const double gap = std::max(imu.max_gap(t0, t1), t1 - imu.back_time());
+    if (gap <= cfg.max_imu_gap) return 1.0;
+    const double s = 1.0 + gap / cfg.max_imu_gap;
+    return s * s;
+  }
+
+  void replace_imu_factor(std::size_t i) {
+    WindowState& s = window[i];
+    const WindowState& prev = window[i - 1];
+    smoother.remove_factor(s.imu_factor);
+    s.imu_factor = smoother.add_factor(std::make_shared<ImuFactor>(*s.pre, gravity),
+                                       {state_block(prev.index, "pose"), state_block(prev.index, "vel"),
+                                        state_block(prev.index, "bias"), state_block(s.index, "pose"),
+                                        state_block(s.index, "vel")});
+  }
+
   // An IMU that lags the LiDAR (its sample after a sweep arrives with the next one, as with
   // KITTI's packets on the scanner's stamps) left the end of the newest state's interval on a
   // held reading. Once later samples are in, its preintegration is redone from the buffer over
-  // the same interval, with the same bias and gap inflation, and its factor replaced.
+  // the same interval, with the same bias and the gap inflation of the samples now known, and
+  // its factor replaced.
   void refresh_newest_imu_factor() {
     if (window.size() < 2) return;
     WindowState& s = window.back();
@@ -152,14 +173,10 @@ struct LioOdometry::Impl {
     if (imu.front_time() > prev.t) return;  // the start has left the buffer
     ImuPreintegration pre(cfg.imu, s.pre->bias());
     imu.integrate(pre, prev.t, s.t);
-    if (s.imu_inflation != 1.0) pre.inflate_covariance(s.imu_inflation);
+    if (const double f = imu_gap_inflation(prev.t, s.t); f != 1.0) pre.inflate_covariance(f);
     s.pre = std::move(pre);
     s.imu_end = imu.back_time();
-    smoother.remove_factor(s.imu_factor);
-    s.imu_factor = smoother.add_factor(std::make_shared<ImuFactor>(*s.pre, gravity),
-                                       {state_block(prev.index, "pose"), state_block(prev.index, "vel"),
-                                        state_block(prev.index, "bias"), state_block(s.index, "pose"),
-                                        state_block(s.index, "vel")});
+    replace_imu_factor(window.size() - 1);
   }
 
   void marginalize_oldest() {
@@ -271,7 +288,16 @@ struct LioOdometry::Impl {
         warn(why);
         continue;
       }
-      if (std::abs(fix.t - f.stamp) <= cfg.gnss_max_time_offset) out.push_back(*m);
+      if (std::abs(fix.t - f.stamp) <= cfg.gnss_max_time_offset) {
+        out.push_back(*m);
+      } else if (!warned_gnss_offset) {
+        std::ostringstream os;
+        os << "GNSS fix at t=" << fix.t << " s is " << std::abs(fix.t - f.stamp) << " s from its sweep's stamp "
+           << f.stamp << " s, more than gnss_max_time_offset (" << cfg.gnss_max_time_offset
+           << " s): not used (further such fixes are not reported)";
+        warn(os.str());
+        warned_gnss_offset = true;
+      }
     }
     return out;
   }
@@ -436,7 +462,6 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     t_max = std::max(t_max, static_cast<double>(t));
   }
   double step_imu_end = 0.0;
-  double step_inflation = 1.0;
   if (phase == Phase::Lio) {
     refresh_newest_imu_factor();
     const WindowState& newest = window.back();
@@ -453,8 +478,7 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
          << " s: its readings are interpolated across and the factor is weakened";
       warn(os.str());
       const double s = 1.0 + gap / cfg.max_imu_gap;
-      step_inflation = s * s;
-      pre_step->inflate_covariance(step_inflation);
+      pre_step->inflate_covariance(s * s);
     }
     x_pred = pre_step->predict(xn, gravity);
     T_pred_wl = x_pred.T_world_body * T_body_lidar;
@@ -594,13 +618,11 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     add_gnss_factors(k, fixes);
   } else {
     std::optional<ImuPreintegration> pre_total = pre_step;
-    double inflation = step_inflation;
     if (!window.back().keyframe) {
       if (pre_total && window.back().pre) {
         ImuPreintegration merged = *window.back().pre;
         merged.append(*pre_total);
         pre_total = std::move(merged);
-        inflation = std::max(inflation, window.back().imu_inflation);
       }
       remove_state(window.back());
       window.pop_back();
@@ -624,7 +646,6 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
                           {state_block(prev.index, "bias"), state_block(k, "bias")});
       s.pre = std::move(pre_total);
       s.imu_end = step_imu_end;
-      s.imu_inflation = inflation;
     } else {
       smoother.add_pose_block(state_block(k, "pose"), T_init_wl);
       smoother.add_vector_block(state_block(k, "twist"), twist(prev));
@@ -691,12 +712,12 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
       if ((b.acc - s.pre->bias().acc).norm() > cfg.reintegrate_acc_bias ||
           (b.gyro - s.pre->bias().gyro).norm() > cfg.reintegrate_gyro_bias) {
         s.pre->reintegrate(b);
-        smoother.remove_factor(s.imu_factor);
-        s.imu_factor = smoother.add_factor(std::make_shared<ImuFactor>(*s.pre, gravity),
-                                           {state_block(window[i - 1].index, "pose"),
-                                            state_block(window[i - 1].index, "vel"),
-                                            state_block(window[i - 1].index, "bias"),
-                                            state_block(s.index, "pose"), state_block(s.index, "vel")});
+        // Re-integration starts from a zero covariance: the gap inflation goes on again (while
+        // the buffer still holds the interval).
+        if (imu.front_time() <= window[i - 1].t) {
+          if (const double f = imu_gap_inflation(window[i - 1].t, s.t); f != 1.0) s.pre->inflate_covariance(f);
+        }
+        replace_imu_factor(i);
       }
     }
   }

@@ -238,7 +238,7 @@ TEST(EvalKitti, ReducedRunOnKitti0000) {
   // against the packet poses interpolated to the scanner's times LiDAR-only is closer than
   // against the packet poses themselves (measured 0.0313 m / 0.0617 deg against 0.0340 m /
   // 0.0761 deg on these 30 sweeps; 0.0290 / 0.0433 against 0.0351 / 0.0646 on all 154). The
-  // rows stamped i x 0.1 s cannot pair with it and have no such figure.
+  // rows stamped i x 0.1 s are not scored against it.
   const auto& lo_sr = lo["scanner_reference"];
   EXPECT_LT(lo_sr["rpe1_m"].get<double>(), lo["rpe1_m"].get<double>());
   EXPECT_LT(lo_sr["rpe1_deg"].get<double>(), 0.9 * lo["rpe1_deg"].get<double>());

@@ -452,6 +452,58 @@ TEST(KittiTrackingDatasetReal, ScannerTimestampsKeepThePacketsAtTheirStamps) {
   EXPECT_LT(max_offset, 0.008);
 }
 
+// Scanner stamps on a hand-made drive: packets at 0, 0.11, 0.20, 0.31, 0.40 s. The line by hand:
+// i mean 2, t mean 0.204, b = sum (i - 2)(t - 0.204) / 10 = 1.0 / 10 = 0.1, a = 0.204 - 0.2 =
+// 0.004, so the frames are at 0.004, 0.104, 0.204, 0.304, 0.404 s and hold the packets
+// 0 | - | 0.11, 0.20 | - | 0.31, 0.40 (each at its own stamp); --frames 3 keeps the same line.
+TEST(KittiTrackingDataset, ScannerStampsByHand) {
+  const auto root = testing::temp_dir();
+  frame_change::write_rotating_sequence(root);
+  const auto tr = root / "training";
+  fs::copy_file(tr / "calib" / "0001.txt", tr / "calib" / "0000.txt");
+  fs::copy_file(tr / "oxts" / "0001.txt", tr / "oxts" / "0000.txt");
+  const fs::path ts = root / "raw" / "2011_09_26" / "2011_09_26_drive_0005_sync" / "oxts" / "timestamps.txt";
+  testing::write_file(ts, "2011-09-26 13:04:32.000000000\n2011-09-26 13:04:32.110000000\n2011-09-26 13:04:32.200000000\n"
+                          "2011-09-26 13:04:32.310000000\n2011-09-26 13:04:32.400000000\n");
+  KittiDatasetConfig cfg;
+  cfg.timestamps = KittiTimestamps::Scanner;
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset ds(root, "0000", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  ASSERT_EQ(ds.size(), 5u);
+  const std::vector<std::vector<double>> packets{{0.0}, {}, {0.11, 0.20}, {}, {0.31, 0.40}};
+  for (std::size_t i = 0; i < ds.size(); ++i) {
+    const Frame f = ds.frame(i);
+    EXPECT_NEAR(f.stamp, 0.004 + 0.1 * static_cast<double>(i), 1e-9) << i;
+    ASSERT_EQ(f.imu.size(), packets[i].size()) << i;
+    ASSERT_EQ(f.gnss.size(), packets[i].size()) << i;
+    for (std::size_t j = 0; j < f.imu.size(); ++j) {
+      EXPECT_NEAR(f.imu[j].t, packets[i][j], 1e-9);
+      EXPECT_NEAR(f.gnss[j].t, packets[i][j], 1e-9);
+    }
+    // The ground truth is packet i's pose (yaw 0.05 i).
+    EXPECT_NEAR(SO3::from_matrix(ds.imu_poses()[i].rotation()).log().z(), 0.05 * static_cast<double>(i), 1e-9);
+  }
+  cfg.max_frames = 3;
+  const KittiTrackingDataset three(root, "0000", cfg);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_NEAR(three.frame(2).stamp, 0.204, 1e-9);
+  EXPECT_EQ(three.frame(2).imu.size(), 2u);
+  // Without the raw drive (sequence 0001 has none): the period, with a warning.
+  warnings.clear();
+  const KittiTrackingDataset none(root, "0001", KittiDatasetConfig{cfg}, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("no raw drive"), std::string::npos) << warnings[0];
+  EXPECT_NEAR(none.frame(2).stamp, 0.2, 1e-12);
+  EXPECT_EQ(none.frame(2).imu.size(), 1u);
+  // A drive of one stamp cannot give a line.
+  testing::write_file(ts, "2011-09-26 13:04:32.000000000\n");
+  cfg.max_frames = 1;
+  EXPECT_THROW((void)KittiTrackingDataset(root, "0000", cfg), InputError);
+  cfg.timestamps = KittiTimestamps::Raw;  // raw stamps need only the frames' stamps
+  EXPECT_NO_THROW((void)KittiTrackingDataset(root, "0000", cfg));
+}
+
 TEST(KittiTrackingDataset, RawTimestampsTooFewIsAnError) {
   const auto root = testing::temp_dir();
   frame_change::write_rotating_sequence(root);  // 5 OXTS packets, sequence 0001 (no known drive)

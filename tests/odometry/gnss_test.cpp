@@ -131,5 +131,30 @@ TEST(LioOdometryGnss, FixesWithoutAttitudeAreNotUsedWithAWarning) {
             1);
 }
 
+// A fix taken farther from its sweep's stamp than gnss_max_time_offset (0.05 s) is not used,
+// and the first one is reported (KITTI on scanner stamps delivers about half its fixes
+// 0.1 s before the next sweep; docs/kitti.md).
+TEST(LioOdometryGnss, AFixFarFromItsSweepIsNotUsedWithAWarning) {
+  std::vector<Frame> frames = make_sequence([] {
+    testing::SequenceSpec s;
+    s.frames = 5;
+    s.imu_rate = 0.0;
+    return s;
+  }());
+  for (Frame& f : frames) f.gnss.push_back(fix_at(Vec3::Zero(), f.stamp - 0.08));
+  OdometryConfig cfg;
+  cfg.mode = OdometryMode::LidarOnly;
+  cfg.use_gnss = true;
+  std::vector<std::string> warnings;
+  LioOdometry odom(cfg, Calibration{}, [&](const std::string& w) { warnings.push_back(w); });
+  for (const Frame& f : frames) (void)odom.process(f);
+  const auto offset = [](const std::string& w) { return w.find("more than gnss_max_time_offset") != std::string::npos; };
+  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(), offset), 1);
+  // Not used at all: no attitude check was reached either.
+  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(),
+                          [](const std::string& w) { return w.find("carry no attitude") != std::string::npos; }),
+            0);
+}
+
 }  // namespace
 }  // namespace liotrack

@@ -133,6 +133,16 @@ TEST(CorridorFilter, TheGroundAroundTheBoxStays) {
   EXPECT_EQ(CorridorFilter(cfg).for_map().filter_sweep(sweep, 0.0, SE3(), std::vector<MovingObject>{still}), keep_expected);
   EXPECT_EQ(CorridorFilter(cfg).for_map().filter_map(pts, times, std::vector<ObjectCorridor>{c}), removed_expected);
   EXPECT_EQ(CorridorFilter(cfg).for_map().config().ground_margin, 0.05);
+  // A low point 0.03 m in front of the footprint (a wheel under a noisy box): the map's 0.05 m
+  // removes it, a map margin of 0 keeps it.
+  PointCloud wheel;
+  wheel.points = {Vec3(2.03, 0.0, 0.05)};
+  EXPECT_EQ(CorridorFilter(cfg).for_map().filter_sweep(wheel, 0.0, SE3(), std::vector<MovingObject>{still}),
+            (std::vector<std::uint8_t>{0}));
+  CorridorConfig no_margin = cfg;
+  no_margin.map_ground_margin = 0.0;
+  EXPECT_EQ(CorridorFilter(no_margin).for_map().filter_sweep(wheel, 0.0, SE3(), std::vector<MovingObject>{still}),
+            (std::vector<std::uint8_t>{1}));
   cfg.ground_margin = 0.0;
 
   // Clearance 0: the ring from the box's bottom up (the points at z = 0 go, the side point

@@ -31,10 +31,12 @@ inline constexpr EnumNames<KittiDetectionSource, 2> kKittiDetectionSourceNames{
 ///   timestamps.txt, the sequence-to-drive table of the data README);
 /// - Scanner: the sweeps at the scanner's steady rate, a least-squares line a + b i through
 ///   every packet stamp of the raw drive, and the IMU samples and GNSS fixes at their own
-///   packet stamps, each in the frame whose interval (previous stamp, stamp] holds it. The sync
-///   packets are the 100 Hz packets nearest to the sweeps (steps of 0.100 or 0.110 s around
-///   the scanner's 0.1033 s on 0000), so their stamps are up to +-5 ms off the sweep times;
-///   the line is within 8 ms of every packet on 0000 (docs/kitti.md).
+///   packet stamps, each in the frame whose interval (previous stamp, stamp] holds it (0, 1 or
+///   2 a frame). The sync packets are 100 Hz packets picked for the sweeps (steps of 0.100 or
+///   0.110 s around the scanner's 0.1033 s on 0000), so their stamps sit on a 10 ms grid off
+///   the sweep times; the line is within 7.7 ms of every packet on 0000 (docs/kitti.md). A fix
+///   that lands after its sweep's stamp comes ~0.1 s before the next one, beyond the
+///   odometry's default gnss_max_time_offset (0.05 s): use Raw for LIO + GNSS.
 /// Raw and Scanner fall back to the period, with a warning, when the raw drive is absent. The
 /// ground-truth pose of frame i is packet i's in every mode (the KITTI devkit's pairing).
 enum class KittiTimestamps : std::uint8_t { Period, Raw, Scanner };
