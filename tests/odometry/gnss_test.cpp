@@ -2,6 +2,8 @@
 // along a corridor where the LiDAR cannot see the motion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <numbers>
 
 #include "liotrack/odometry/gnss_reference.hpp"
@@ -112,48 +114,42 @@ TEST(LioOdometryGnss, HoldsALidarOnlyDriveAlongACorridor) {
   EXPECT_TRUE(std::any_of(w1.begin(), w1.end(), [](const std::string& w) { return w.find("degenerate") != std::string::npos; }));
 }
 
-TEST(LioOdometryGnss, FixesWithoutAttitudeAreNotUsedWithAWarning) {
+// Five LiDAR-only sweeps, each with a fix at the origin (no attitude) `offset` s after its
+// stamp; the warnings of the run.
+std::vector<std::string> warnings_with_fixes(double offset) {
   std::vector<Frame> frames = make_sequence([] {
     testing::SequenceSpec s;
     s.frames = 5;
     s.imu_rate = 0.0;
     return s;
   }());
-  for (Frame& f : frames) f.gnss.push_back(fix_at(Vec3::Zero(), f.stamp));
+  for (Frame& f : frames) f.gnss.push_back(fix_at(Vec3::Zero(), f.stamp + offset));
   OdometryConfig cfg;
   cfg.mode = OdometryMode::LidarOnly;
   cfg.use_gnss = true;
   std::vector<std::string> warnings;
   LioOdometry odom(cfg, Calibration{}, [&](const std::string& w) { warnings.push_back(w); });
   for (const Frame& f : frames) (void)odom.process(f);
-  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(),
-                          [](const std::string& w) { return w.find("carry no attitude") != std::string::npos; }),
-            1);
+  return warnings;
+}
+
+std::ptrdiff_t count_with(const std::vector<std::string>& warnings, const char* what) {
+  return std::count_if(warnings.begin(), warnings.end(),
+                       [&](const std::string& w) { return w.find(what) != std::string::npos; });
+}
+
+TEST(LioOdometryGnss, FixesWithoutAttitudeAreNotUsedWithAWarning) {
+  EXPECT_EQ(count_with(warnings_with_fixes(0.0), "carry no attitude"), 1);
 }
 
 // A fix taken farther from its sweep's stamp than gnss_max_time_offset (0.05 s) is not used,
 // and the first one is reported (KITTI on scanner stamps delivers about half its fixes
 // 0.1 s before the next sweep; docs/kitti.md).
 TEST(LioOdometryGnss, AFixFarFromItsSweepIsNotUsedWithAWarning) {
-  std::vector<Frame> frames = make_sequence([] {
-    testing::SequenceSpec s;
-    s.frames = 5;
-    s.imu_rate = 0.0;
-    return s;
-  }());
-  for (Frame& f : frames) f.gnss.push_back(fix_at(Vec3::Zero(), f.stamp - 0.08));
-  OdometryConfig cfg;
-  cfg.mode = OdometryMode::LidarOnly;
-  cfg.use_gnss = true;
-  std::vector<std::string> warnings;
-  LioOdometry odom(cfg, Calibration{}, [&](const std::string& w) { warnings.push_back(w); });
-  for (const Frame& f : frames) (void)odom.process(f);
-  const auto offset = [](const std::string& w) { return w.find("more than gnss_max_time_offset") != std::string::npos; };
-  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(), offset), 1);
-  // Not used at all: no attitude check was reached either.
-  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(),
-                          [](const std::string& w) { return w.find("carry no attitude") != std::string::npos; }),
-            0);
+  const std::vector<std::string> w = warnings_with_fixes(-0.08);
+  EXPECT_EQ(count_with(w, "more than gnss_max_time_offset"), 1);
+  // Not used at all: the attitude check is not reached either.
+  EXPECT_EQ(count_with(w, "carry no attitude"), 0);
 }
 
 }  // namespace

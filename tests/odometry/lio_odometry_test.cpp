@@ -133,14 +133,20 @@ TEST(LioOdometry, LioInitialisesAndTracksASmoothDrive) {
   EXPECT_LT((last.velocity - v_true).norm(), 0.05);
 }
 
-TEST(LioOdometry, LioBeatsConstantVelocityUnderAggressiveMotion) {
+// A fast, weaving drive: up to 1.25 rad/s yaw rate changing at 2.5 rad/s.
+SequenceSpec aggressive_spec() {
   SequenceSpec s;
   s.trajectory.v0 = Vec3(8.0, 0.0, 0.0);
   s.trajectory.amp = Vec3(2.0, 1.5, 0.2);
   s.trajectory.freq = Vec3(1.5, 2.0, 3.0);
   s.trajectory.rpy_amp = Vec3(0.08, 0.08, 0.5);
-  s.trajectory.rpy_freq = Vec3(4.0, 3.5, 2.5);  // up to 1.25 rad/s yaw rate changing at 2.5 rad/s
+  s.trajectory.rpy_freq = Vec3(4.0, 3.5, 2.5);
   s.frames = 50;
+  return s;
+}
+
+TEST(LioOdometry, LioBeatsConstantVelocityUnderAggressiveMotion) {
+  const SequenceSpec s = aggressive_spec();
   const std::vector<Frame> frames = make_sequence(s);
   const RunResult lio = run(frames, lio_config(), s.T_body_lidar);
   const RunResult cv = run(frames, lidar_only_config(), s.T_body_lidar);
@@ -377,13 +383,7 @@ double window_rotation_rmse(const std::vector<Frame>& frames, const std::vector<
 // motion whose rate changes fast. The newest state's preintegration is redone once they are
 // in, which brings the window's relative rotations back toward those of the IMU on time.
 TEST(LioOdometry, ALaggingImuIsRedoneInTheWindow) {
-  SequenceSpec s;
-  s.trajectory.v0 = Vec3(8.0, 0.0, 0.0);
-  s.trajectory.amp = Vec3(2.0, 1.5, 0.2);
-  s.trajectory.freq = Vec3(1.5, 2.0, 3.0);
-  s.trajectory.rpy_amp = Vec3(0.08, 0.08, 0.5);
-  s.trajectory.rpy_freq = Vec3(4.0, 3.5, 2.5);
-  s.frames = 50;
+  const SequenceSpec s = aggressive_spec();
   const std::vector<Frame> on_time = make_sequence(s);
   const double lag = 0.045;
   std::vector<Frame> lagging = on_time;
