@@ -9,6 +9,16 @@ std::string join_key(const std::string& prefix, std::string_view name) {
   return prefix.empty() ? std::string(name) : prefix + "." + std::string(name);
 }
 
+std::string qualified_field(const std::string& prefix, const std::string& field) {
+  if (field.empty()) return prefix;
+  const std::size_t dot = prefix.rfind('.');
+  const std::string section = dot == std::string::npos ? prefix : prefix.substr(dot + 1);
+  if (field.starts_with(section + ".")) {
+    return dot == std::string::npos ? field : prefix.substr(0, dot) + "." + field;
+  }
+  return join_key(prefix, field);
+}
+
 std::string unknown_value_message(const std::string& value, const std::vector<std::string_view>& options) {
   std::string msg = "unknown value '";
   msg += value;
@@ -65,7 +75,7 @@ void YamlReader::check_unknown() const {
 YAML::Node override_to_yaml(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ConfigError(assignment, "an override must look like key=value (e.g. odometry.voxel_size=0.5)");
+    throw ConfigError(assignment, "an override must look like key=value (e.g. odometry.registration_voxel=1.0)");
   }
   const std::string key = assignment.substr(0, eq);
   const std::string value = assignment.substr(eq + 1);

@@ -1,7 +1,7 @@
 #pragma once
 // Binds configuration structs (the fields() protocol of liotrack/core/config.hpp) to YAML:
 // apply a YAML file or `--set key=value` overrides, and dump every key with its default.
-// Unknown keys and bad values are errors that name the full key (e.g. "odometry.voxel_size").
+// Unknown keys and bad values are errors that name the full key (e.g. "odometry.registration_voxel").
 
 #include <yaml-cpp/yaml.h>
 
@@ -183,7 +183,67 @@ YAML::Node override_to_yaml(const std::string& assignment);
 /// Loads a YAML file; errors name the file and line.
 YAML::Node load_yaml_file(const std::string& path);
 
-/// Applies --config files (in order) and then --set overrides (in order), then validate().
+template <class T>
+concept HasValidate = requires(const T& t) { t.validate(); };
+
+/// `field` of a validate() error of the struct at key `prefix`, as a full key. Some structs
+/// already name their own section ("imu.rate" from the struct at "input.sim.imu"): the
+/// section is not repeated.
+std::string qualified_field(const std::string& prefix, const std::string& field);
+
+template <class C>
+std::optional<std::string> locate_config_error(C& config, const std::string& prefix, const ConfigError& error);
+
+namespace detail {
+struct LocateVisitor {
+  const std::string& prefix;
+  const ConfigError& error;
+  std::optional<std::string> found;
+  template <class T, class... Rest>
+  void operator()(const char* name, T& ref, Rest&&...) {
+    if constexpr (HasFields<T>) {
+      if (!found) found = locate_config_error(ref, join_key(prefix, name), error);
+    }
+  }
+};
+}  // namespace detail
+
+/// The full key of a validate() error of `config` (the struct at key `prefix`): the deepest
+/// nested struct whose own validate() raises the same error (field and reason) names it.
+/// nullopt when no struct below `prefix` raises it. (A parent validates only the parts it
+/// uses, e.g. the input it reads, so the error is matched rather than every part validated.)
+template <class C>
+std::optional<std::string> locate_config_error(C& config, const std::string& prefix, const ConfigError& error) {
+  detail::LocateVisitor v{prefix, error, std::nullopt};
+  config.fields(v);
+  if (v.found) return v.found;
+  if constexpr (HasValidate<C>) {
+    if (!prefix.empty()) {
+      try {
+        config.validate();
+      } catch (const ConfigError& e) {
+        if (e.field() == error.field() && e.reason() == error.reason()) return qualified_field(prefix, e.field());
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+/// config.validate(), with the error's field as a full key ("odometry.imu.gyro_noise: must be
+/// > 0", not "gyro_noise: ...").
+template <class C>
+void validate_with_full_keys(C& config) {
+  try {
+    config.validate();
+  } catch (const ConfigError& e) {
+    const std::optional<std::string> key = locate_config_error(config, "", e);
+    if (!key) throw;
+    throw ConfigError(*key, e.reason());
+  }
+}
+
+/// Applies --config files (in order) and then --set overrides (in order), then validates
+/// (validate_with_full_keys: errors name the full key).
 template <class C>
 void load_config(C& config, const std::vector<std::string>& files, const std::vector<std::string>& sets) {
   for (const auto& f : files) {
@@ -197,7 +257,7 @@ void load_config(C& config, const std::vector<std::string>& files, const std::ve
     }
   }
   for (const auto& s : sets) apply_yaml(config, override_to_yaml(s));
-  config.validate();
+  validate_with_full_keys(config);
 }
 
 // ---- Writing ----------------------------------------------------------------------------

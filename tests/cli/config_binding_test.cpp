@@ -98,6 +98,27 @@ TEST(ConfigBinding, BadValuesAreNamed) {
   }
 }
 
+// validate() errors of nested structs name the full key, whether the struct names its fields
+// bare ("voxel_size") or with its own section ("imu.rate").
+TEST(ConfigBinding, ValidationErrorsNameTheFullKey) {
+  OuterConfig c;
+  try {
+    load_config(c, {}, {"map.voxel_size=-1"});
+    FAIL() << "expected an error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "map.voxel_size");
+    EXPECT_EQ(e.reason(), "must be > 0");
+  }
+  EXPECT_EQ(qualified_field("input.sim.imu", "imu.rate"), "input.sim.imu.rate");
+  EXPECT_EQ(qualified_field("input.sim.imu", "rate"), "input.sim.imu.rate");
+  EXPECT_EQ(qualified_field("imu", "imu.rate"), "imu.rate");
+  EXPECT_EQ(qualified_field("odometry.imu", "gyro_noise"), "odometry.imu.gyro_noise");
+  EXPECT_EQ(qualified_field("odometry", ""), "odometry");
+  // A valid configuration passes.
+  OuterConfig ok;
+  EXPECT_NO_THROW(load_config(ok, {}, {"map.voxel_size=0.5"}));
+}
+
 TEST(ConfigBinding, OverridesBuildNestedKeys) {
   OuterConfig c;
   apply_yaml(c, override_to_yaml("map.voxel_size=0.25"));

@@ -121,6 +121,14 @@ TEST(RunCommand, BadInputsAreOneLineErrors) {
   r = run_exe("run --sim-scene urban --frames 2 --set odometry.bogus=1 --out " + (dir / "x").string(), dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("odometry.bogus"), std::string::npos) << r.err;
+  // A value out of range names its full key, also deep in the tree.
+  r = run_exe("run --sim-scene urban --frames 2 --set odometry.imu.gyro_noise_scale=[1,0,1] --out " + (dir / "x").string(),
+              dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("odometry.imu.gyro_noise_scale: must be > 0"), std::string::npos) << r.err;
+  r = run_exe("run --sim-scene urban --frames 2 --set input.sim.imu.rate=0 --out " + (dir / "x").string(), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("input.sim.imu.rate: must be in"), std::string::npos) << r.err;
   const fs::path empty = dir / "empty_sim";
   fs::create_directories(empty);
   r = run_exe("run --sim " + empty.string() + " --out " + (dir / "x").string(), dir);
