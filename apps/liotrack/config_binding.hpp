@@ -223,6 +223,7 @@ std::optional<std::string> locate_config_error(C& config, const std::string& pre
         config.validate();
       } catch (const ConfigError& e) {
         if (e.field() == error.field() && e.reason() == error.reason()) return qualified_field(prefix, e.field());
+      } catch (...) {  // another part's own trouble: not the error looked for
       }
     }
   }
