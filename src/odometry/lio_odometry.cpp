@@ -140,11 +140,15 @@ struct LioOdometry::Impl {
     for (const WindowState& s : window) remove_state(s);
     window.clear();
   }
-  // The covariance factor of an IMU interval [t0, t1] for its longest stretch without samples
-  // (the end included, when the IMU lags behind t1 and its last reading is held): 1 up to
-  // max_imu_gap, (1 + gap / max_imu_gap)^2 beyond.
+  // The longest stretch of the IMU interval [t0, t1] without samples, the end included when
+  // the IMU lags behind t1 (its last reading is then held).
+  [[nodiscard]] double imu_gap(double t0, double t1) const {
+    return std::max(imu.max_gap(t0, t1), t1 - imu.back_time());
+  }
+  // The covariance factor of an interval with that gap: 1 up to max_imu_gap,
+  // (1 + gap / max_imu_gap)^2 beyond.
   [[nodiscard]] double imu_gap_inflation(double t0, double t1) const {
-    const double gap = std::max(imu.max_gap(t0, t1), t1 - imu.back_time());
+    const double gap = imu_gap(t0, t1);
     if (gap <= cfg.max_imu_gap) return 1.0;
     const double s = 1.0 + gap / cfg.max_imu_gap;
     return s * s;
@@ -461,24 +465,18 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
     t_min = std::min(t_min, static_cast<double>(t));
     t_max = std::max(t_max, static_cast<double>(t));
   }
-  double step_imu_end = 0.0;
   if (phase == Phase::Lio) {
     refresh_newest_imu_factor();
     const WindowState& newest = window.back();
     const NavState xn = nav(newest);
     pre_step.emplace(cfg.imu, xn.bias);
     imu.integrate(*pre_step, newest.t, f.stamp);
-    step_imu_end = imu.back_time();
-    // The longest stretch without samples in the interval, including the end of the interval
-    // when the IMU lags behind the sweep (its last reading is then held).
-    const double gap = std::max(imu.max_gap(newest.t, f.stamp), f.stamp - imu.back_time());
-    if (gap > cfg.max_imu_gap) {
+    if (const double gap = imu_gap(newest.t, f.stamp); gap > cfg.max_imu_gap) {
       std::ostringstream os;
       os << "sweep " << k << ": IMU gap of " << gap << " s before t=" << f.stamp
          << " s: its readings are interpolated across and the factor is weakened";
       warn(os.str());
-      const double s = 1.0 + gap / cfg.max_imu_gap;
-      pre_step->inflate_covariance(s * s);
+      pre_step->inflate_covariance(imu_gap_inflation(newest.t, f.stamp));
     }
     x_pred = pre_step->predict(xn, gravity);
     T_pred_wl = x_pred.T_world_body * T_body_lidar;
@@ -645,7 +643,7 @@ OdometryStep LioOdometry::Impl::process(const Frame& f) {
       smoother.add_factor(std::make_shared<BiasRandomWalkFactor>(pre_total->delta_t(), cfg.imu),
                           {state_block(prev.index, "bias"), state_block(k, "bias")});
       s.pre = std::move(pre_total);
-      s.imu_end = step_imu_end;
+      s.imu_end = imu.back_time();  // the samples of this sweep are all in since the prediction
     } else {
       smoother.add_pose_block(state_block(k, "pose"), T_init_wl);
       smoother.add_vector_block(state_block(k, "twist"), twist(prev));
