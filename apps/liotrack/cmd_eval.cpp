@@ -1,4 +1,5 @@
 // `liotrack eval traj` and `liotrack eval mot`: the metrics of eval/ on files.
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -94,13 +95,28 @@ void register_eval_traj(CLI::App& parent) {
     const Trajectory gt = read_trajectory_file(o->gt, o->gt_times, cfg.period);
     const Trajectory est = read_trajectory_file(o->est, o->est_times, cfg.period);
 
+    // The metrics' own errors (no pair of stamps, too few pairs to align) name neither file:
+    // they get both, with their time spans, which shows a unit or offset mismatch at once.
+    const auto span = [](const Trajectory& t) {
+      return t.empty() ? std::string("no poses")
+                       : std::to_string(t.size()) + " poses, " + fmt_num(t[0].t, 3) + " to " + fmt_num(t[t.size() - 1].t, 3) +
+                             " s";
+    };
+    const auto scored = [&](auto&& f) {
+      try {
+        return f();
+      } catch (const std::invalid_argument& e) {
+        throw InputError(o->est, std::string(e.what()) + " (estimate: " + span(est) + "; reference " + o->gt + ": " +
+                                     span(gt) + ")");
+      }
+    };
     ApeConfig unaligned = cfg.ape;
     unaligned.alignment = Alignment::None;
-    const ApeResult ape_raw = evaluate_ape(gt, est, unaligned);
-    const ApeResult ape = evaluate_ape(gt, est, cfg.ape);
-    const RpeResult rpe = evaluate_rpe(gt, est, cfg.rpe);
-    const KittiOdometryResult kitti = evaluate_kitti_odometry(gt, est, cfg.kitti);
-    const EndDriftResult drift = evaluate_end_drift(gt, est);
+    const ApeResult ape_raw = scored([&] { return evaluate_ape(gt, est, unaligned); });
+    const ApeResult ape = scored([&] { return evaluate_ape(gt, est, cfg.ape); });
+    const RpeResult rpe = scored([&] { return evaluate_rpe(gt, est, cfg.rpe); });
+    const KittiOdometryResult kitti = scored([&] { return evaluate_kitti_odometry(gt, est, cfg.kitti); });
+    const EndDriftResult drift = scored([&] { return evaluate_end_drift(gt, est); });
 
     TextTable t{{"error", "pairs", "rmse", "mean", "median", "std", "max"}, {}};
     std::string align_name;
@@ -146,6 +162,7 @@ void register_eval_mot(CLI::App& parent) {
   struct Opts {
     CommonOptions common;
     std::vector<std::string> gt, tracks, calib;
+    std::vector<int> frames;
     std::string json;
   };
   auto o = std::make_shared<Opts>();
@@ -157,6 +174,10 @@ void register_eval_mot(CLI::App& parent) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--calib", o->calib, "calib file(s), needed for the 3D similarities (mot.similarity)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--frames", o->frames,
+                  "frames of each sequence, one per --gt file (the seqmap's length; default: the largest frame "
+                  "index in the two files + 1)")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--json", o->json, "write every number as JSON to this file");
   add_common_options(*cmd, o->common);
   add_config_help<EvalMotConfig>(*cmd);
@@ -166,6 +187,9 @@ void register_eval_mot(CLI::App& parent) {
     if (!resolve_config(cfg, o->common)) return;
     if (o->gt.size() != o->tracks.size()) {
       throw ConfigError("--tracks", "give one tracks file per --gt file");
+    }
+    if (!o->frames.empty() && o->frames.size() != o->gt.size()) {
+      throw ConfigError("--frames", "give one frame count per --gt file");
     }
     const bool needs_3d = cfg.mot.similarity != MotSimilarity::Iou2d;
     if (needs_3d && o->calib.size() != o->gt.size()) {
@@ -177,9 +201,16 @@ void register_eval_mot(CLI::App& parent) {
       if (!o->calib.empty()) camera = *to_calibration(read_kitti_calib(o->calib[s])).camera;
       const auto gt = read_kitti_labels(o->gt[s]);
       const auto tr = read_kitti_labels(o->tracks[s]);
-      int frames = 0;
-      for (const auto& l : gt) frames = std::max(frames, l.frame + 1);
-      for (const auto& l : tr) frames = std::max(frames, l.frame + 1);
+      int gt_end = 0;  // frames each file reaches
+      int tr_end = 0;
+      for (const auto& l : gt) gt_end = std::max(gt_end, l.frame + 1);
+      for (const auto& l : tr) tr_end = std::max(tr_end, l.frame + 1);
+      const int frames = o->frames.empty() ? std::max(gt_end, tr_end) : o->frames[s];
+      if (std::max(gt_end, tr_end) > frames) {
+        const bool in_gt = gt_end >= tr_end;
+        throw InputError(in_gt ? o->gt[s] : o->tracks[s], "has frame " + std::to_string((in_gt ? gt_end : tr_end) - 1) +
+                                                              ", beyond --frames " + std::to_string(frames));
+      }
       const auto gt_frames = kitti_labels_by_frame(gt, camera, static_cast<std::size_t>(frames));
       const auto tr_frames = kitti_labels_by_frame(tr, camera, static_cast<std::size_t>(frames));
       MotSequence seq(static_cast<std::size_t>(frames));
@@ -189,7 +220,18 @@ void register_eval_mot(CLI::App& parent) {
       }
       sequences.push_back(std::move(seq));
     }
-    const MotResult r = evaluate_mot(sequences, cfg.mot, log_warnings("eval mot"));
+    const MotResult r = [&] {
+      try {
+        return evaluate_mot(sequences, cfg.mot, log_warnings("eval mot"));
+      } catch (const std::invalid_argument& e) {
+        // "sequence N frame F: ..." (a repeated id, a non-finite box): name sequence N's files.
+        const std::string what = e.what();
+        std::size_t seq = 0;
+        if (what.starts_with("sequence ")) seq = std::strtoul(what.c_str() + 9, nullptr, 10);
+        if (seq >= o->gt.size()) seq = 0;
+        throw InputError(o->tracks[seq], what + " (ground truth " + o->gt[seq] + ")");
+      }
+    }();
     TextTable t{{"class", "HOTA", "DetA", "AssA", "MOTA", "MOTP", "IDSW", "Frag", "MT", "ML", "IDF1", "sAMOTA"}, {}};
     for (const auto& c : r.classes) {
       t.rows.push_back({std::string(to_string(c.cls)), fmt_pct(c.trackeval.hota.hota), fmt_pct(c.trackeval.hota.deta),

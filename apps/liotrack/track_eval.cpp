@@ -77,7 +77,7 @@ std::size_t apply_score_filter(TrackRun& run, const ScoreFilterConfig& config) {
   const auto threshold = [&](ObjectClass c) {
     switch (c) {
       case ObjectClass::Car: case ObjectClass::Van: case ObjectClass::Truck: case ObjectClass::Tram: return config.car;
-      case ObjectClass::Pedestrian: case ObjectClass::PersonSitting: return config.pedestrian;
+      case ObjectClass::Pedestrian: case ObjectClass::PersonSitting: case ObjectClass::Person: return config.pedestrian;
       case ObjectClass::Cyclist: return config.cyclist;
       default: return -std::numeric_limits<double>::infinity();
     }

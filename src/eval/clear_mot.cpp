@@ -79,7 +79,7 @@ ClearMotResult run_kitti_clear(std::span<const MotSequence> sequences, ObjectCla
                                double recall_threshold, std::vector<double>* tp_scores,
                                const WarningSink& warnings) {
   config.validate();
-  const auto distractor = distractor_of(cls, config);
+  const auto distractor = [&](ObjectClass c) { return is_distractor(c, cls, config, MotRules::Devkit); };
   const KittiFilterConfig& kf = config.kitti;
   ClearMotResult r;
   double motp_sum = 0.0;  // similarity of every match, ignored ones included
@@ -87,7 +87,7 @@ ClearMotResult run_kitti_clear(std::span<const MotSequence> sequences, ObjectCla
   TrajectoryCounts tc;
 
   for (std::size_t s = 0; s < sequences.size(); ++s) {
-    const auto frames = select_class(sequences[s], s, cls, config, /*distractor_tracks=*/true, warnings);
+    const auto frames = select_class(sequences[s], s, cls, config, MotRules::Devkit, warnings);
     r.frames += frames.size();
 
     // AB3DMOT: the score of a track is the mean score of its objects in the sequence.
@@ -144,7 +144,7 @@ ClearMotResult run_kitti_clear(std::span<const MotSequence> sequences, ObjectCla
         for (std::size_t j = 0; j < t.size(); ++j) {
           if (track_matched[j]) continue;
           const Box2& b = required_image_box(*t[j], s, f, "track");
-          bool ignore = (distractor && t[j]->cls == *distractor) || std::abs(b.y1 - b.y2) <= kf.min_height;
+          bool ignore = distractor(t[j]->cls) || std::abs(b.y1 - b.y2) <= kf.min_height;
           for (std::size_t d = 0; !ignore && d < cf.dontcare.size(); ++d) {
             ignore = intersection_over_area(b, cf.dontcare[d]) > kf.dontcare_overlap;
           }
@@ -161,7 +161,7 @@ ClearMotResult run_kitti_clear(std::span<const MotSequence> sequences, ObjectCla
         const Object3D& o = *g[i];
         const bool ignore = kf.enabled && (o.occlusion > kf.max_occlusion ||
                                            level(o.truncation) > kf.max_truncation ||
-                                           (distractor && o.cls == *distractor));
+                                           distractor(o.cls));
         if (match[i] < 0) {
           (ignore ? ignored_fn : fn) += 1;
         } else if (ignore) {

@@ -32,7 +32,7 @@ struct PSequence {
 // (the class itself, occlusion <= 2, truncation <= 0) remains.
 PSequence preprocess(const MotSequence& seq, std::size_t s, ObjectClass cls, const MotConfig& config,
                      const WarningSink& warnings) {
-  const auto frames = detail::select_class(seq, s, cls, config, /*distractor_tracks=*/false, warnings);
+  const auto frames = detail::select_class(seq, s, cls, config, detail::MotRules::TrackEval, warnings);
   const KittiFilterConfig& kf = config.kitti;
   std::vector<PFrame> raw(frames.size());
   for (std::size_t f = 0; f < frames.size(); ++f) {

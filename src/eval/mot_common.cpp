@@ -76,18 +76,19 @@ double mot_similarity(const Object3D& gt, const Object3D& track, const MotConfig
 
 namespace detail {
 
-std::optional<ObjectClass> distractor_of(ObjectClass cls, const MotConfig& config) {
-  if (!config.kitti.enabled || !config.kitti.distractors) return std::nullopt;
-  if (cls == ObjectClass::Car) return ObjectClass::Van;
-  if (cls == ObjectClass::Pedestrian) return ObjectClass::PersonSitting;
-  return std::nullopt;
+bool is_distractor(ObjectClass obj, ObjectClass cls, const MotConfig& config, MotRules rules) {
+  if (!config.kitti.enabled || !config.kitti.distractors) return false;
+  if (cls == ObjectClass::Car) return obj == ObjectClass::Van;
+  if (cls == ObjectClass::Pedestrian) {
+    return obj == ObjectClass::PersonSitting || (rules == MotRules::TrackEval && obj == ObjectClass::Person);
+  }
+  return false;
 }
 
 std::vector<ClassFrame> select_class(const MotSequence& seq, std::size_t seq_index, ObjectClass cls,
-                                     const MotConfig& config, bool distractor_tracks,
-                                     const WarningSink& warnings) {
-  const auto distractor = distractor_of(cls, config);
-  const auto wanted = [&](ObjectClass c) { return c == cls || (distractor && c == *distractor); };
+                                     const MotConfig& config, MotRules rules, const WarningSink& warnings) {
+  const auto wanted = [&](ObjectClass c) { return c == cls || is_distractor(c, cls, config, rules); };
+  const bool distractor_tracks = rules == MotRules::Devkit;
   std::vector<ClassFrame> out(seq.size());
   std::size_t skipped_gt = 0;
   std::size_t skipped_tracks = 0;
@@ -113,7 +114,7 @@ std::vector<ClassFrame> select_class(const MotSequence& seq, std::size_t seq_ind
       cf.gt.push_back(&o);
     }
     for (const Object3D& o : seq[f].tracks) {
-      if (!(o.cls == cls || (distractor_tracks && distractor && o.cls == *distractor))) continue;
+      if (!(o.cls == cls || (distractor_tracks && is_distractor(o.cls, cls, config, rules)))) continue;
       if (o.id < 0) {
         ++skipped_tracks;
         continue;

@@ -22,15 +22,20 @@ struct ClassFrame {
   std::vector<Box2> dontcare;           ///< DontCare regions (KITTI rules on)
 };
 
-/// Van for Car, PersonSitting for Pedestrian (when the KITTI distractor rule is on).
-std::optional<ObjectClass> distractor_of(ObjectClass cls, const MotConfig& config);
+/// Whose rules: the KITTI devkit (CLEAR MOT, sAMOTA) or TrackEval (HOTA, IDF1, its CLEAR).
+enum class MotRules { Devkit, TrackEval };
+
+/// Whether objects of class `obj` are the distractor class of `cls` (KITTI distractor rule
+/// on): Van for Car; for Pedestrian Person_sitting, and with TrackEval's rules also "Person"
+/// (KITTI tracking's spelling, which the devkit does not load at all).
+bool is_distractor(ObjectClass obj, ObjectClass cls, const MotConfig& config, MotRules rules);
 
 /// Class-filtered frames of one sequence. Negative ids are skipped (one warning per sequence);
-/// a repeated id in a frame throws std::invalid_argument. `distractor_tracks`: also keep
-/// tracks of the distractor class (the devkit loads them, TrackEval does not).
+/// a repeated id in a frame throws std::invalid_argument. Ground truth of the class and its
+/// distractor; tracks of the class, and with the devkit's rules of its distractor too (the
+/// devkit loads them, TrackEval does not).
 std::vector<ClassFrame> select_class(const MotSequence& seq, std::size_t seq_index, ObjectClass cls,
-                                     const MotConfig& config, bool distractor_tracks,
-                                     const WarningSink& warnings);
+                                     const MotConfig& config, MotRules rules, const WarningSink& warnings);
 
 /// similarity(gt_i, track_j) for one frame.
 Eigen::MatrixXd similarity_matrix(const ClassFrame& frame, const MotConfig& config);

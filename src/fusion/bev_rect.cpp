@@ -44,7 +44,8 @@ Vec2 SizePriors::of(ObjectClass cls) const {
     case ObjectClass::Van: p = &van; break;
     case ObjectClass::Truck: p = &truck; break;
     case ObjectClass::Pedestrian:
-    case ObjectClass::PersonSitting: p = &pedestrian; break;
+    case ObjectClass::PersonSitting:
+    case ObjectClass::Person: p = &pedestrian; break;
     case ObjectClass::Cyclist: p = &cyclist; break;
     case ObjectClass::Boat: p = &boat; break;
     default: break;

@@ -27,7 +27,9 @@ std::string describe(const Detection2D& d, std::size_t index) {
 }  // namespace
 
 ObjectClass detection_class(const Detection2D& d) {
-  if (const auto c = class_from_string(d.category)) return *c;
+  // KITTI's spellings first, except "Person": for a camera detector that is any person
+  // (COCO's "person"), not KITTI tracking's sitting person.
+  if (const auto c = class_from_string(d.category); c && *c != ObjectClass::Person) return *c;
   const std::string name = lower(d.category);
   static const std::array<std::pair<std::string_view, ObjectClass>, 18> kNames{{
       {"car", ObjectClass::Car},           {"van", ObjectClass::Van},

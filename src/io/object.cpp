@@ -6,7 +6,7 @@
 namespace liotrack {
 
 namespace {
-constexpr std::array<std::pair<ObjectClass, std::string_view>, 12> kNames{{
+constexpr std::array<std::pair<ObjectClass, std::string_view>, 13> kNames{{
     {ObjectClass::Unknown, "Unknown"},
     {ObjectClass::Car, "Car"},
     {ObjectClass::Van, "Van"},
@@ -19,6 +19,7 @@ constexpr std::array<std::pair<ObjectClass, std::string_view>, 12> kNames{{
     {ObjectClass::DontCare, "DontCare"},
     {ObjectClass::Boat, "Boat"},
     {ObjectClass::Buoy, "Buoy"},
+    {ObjectClass::Person, "Person"},
 }};
 }  // namespace
 

@@ -44,7 +44,9 @@ Object3D with_pose(Object3D o, const SE3& T_world_obj, const Vec6& xi) {
   return o;
 }
 
-bool is_pedestrian(ObjectClass c) { return c == ObjectClass::Pedestrian || c == ObjectClass::PersonSitting; }
+bool is_pedestrian(ObjectClass c) {
+  return c == ObjectClass::Pedestrian || c == ObjectClass::PersonSitting || c == ObjectClass::Person;
+}
 
 Object3D to_lidar(Object3D o, const SE3& T_lidar_world) {
   o.box = o.box.transformed(T_lidar_world);

@@ -222,7 +222,7 @@ std::string viewer_data_js(const RunReport& r, const std::map<int, Color>& id_co
   data["frames"] = {{"t", t}, {"ego", ego}, {"boxes", boxes}};
 
   json classes = json::array();
-  for (int c = 0; c <= static_cast<int>(ObjectClass::Buoy); ++c) {
+  for (int c = 0; c <= static_cast<int>(ObjectClass::Person); ++c) {
     classes.push_back(std::string(to_string(static_cast<ObjectClass>(c))));
   }
   data["classes"] = classes;

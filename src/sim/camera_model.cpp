@@ -29,7 +29,8 @@ void CameraConfig::validate() const {
 std::pair<int, std::string> coco_category(ObjectClass cls) {
   switch (cls) {
     case ObjectClass::Pedestrian:
-    case ObjectClass::PersonSitting: return {1, "person"};
+    case ObjectClass::PersonSitting:
+    case ObjectClass::Person: return {1, "person"};
     case ObjectClass::Cyclist: return {2, "bicycle"};
     case ObjectClass::Car:
     case ObjectClass::Van: return {3, "car"};

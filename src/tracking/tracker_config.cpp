@@ -115,6 +115,7 @@ const ClassTrackingConfig* TrackerConfig::for_class(ObjectClass cls) const {
       return &car;
     case ObjectClass::Pedestrian:
     case ObjectClass::PersonSitting:
+    case ObjectClass::Person:
       return &pedestrian;
     case ObjectClass::Cyclist:
       return &cyclist;

@@ -270,6 +270,34 @@ TEST(Mot, PedestrianDistractorAndCyclistClass) {
   EXPECT_DOUBLE_EQ(r.classes[1].trackeval.hota.hota, 1.0);
 }
 
+TEST(Mot, KittiTrackingPersonIsTrackEvalsDistractorAndNotLoadedByTheDevkit) {
+  // KITTI's tracking labels spell a sitting person "Person". A pedestrian track on one, and a
+  // pedestrian tracked exactly. TrackEval: Pedestrian's distractor, so the track matched to
+  // it is removed (1 tracker detection left, HOTA 1). The devkit does not load "Person"
+  // lines: the track on it is a false positive (MOTA (1 - 1) / 1 = 0).
+  MotSequence seq(1);
+  seq[0].gt = {obj(0, 0, ObjectClass::Person), obj(1, 100, ObjectClass::Pedestrian)};
+  seq[0].tracks = {obj(5, 0, ObjectClass::Pedestrian), obj(6, 100, ObjectClass::Pedestrian)};
+  MotConfig c = car_only();
+  c.classes = {"Pedestrian"};
+  const ClassMotResult r = eval_car(seq, c);
+  EXPECT_EQ(r.trackeval.tracker_dets, 1u);
+  EXPECT_EQ(r.trackeval.clear.fp, 0u);
+  EXPECT_DOUBLE_EQ(r.trackeval.hota.hota, 1.0);
+  EXPECT_EQ(r.clear.gt_objects, 1u);
+  EXPECT_EQ(r.clear.tp, 1u);
+  EXPECT_EQ(r.clear.fp, 1u);
+  EXPECT_EQ(r.clear.ignored_tp, 0u);
+  EXPECT_DOUBLE_EQ(r.clear.mota, 0.0);
+  // Person_sitting is the distractor of both: the devkit ignores the match too.
+  seq[0].gt[0].cls = ObjectClass::PersonSitting;
+  const ClassMotResult s = eval_car(seq, c);
+  EXPECT_EQ(s.clear.fp, 0u);
+  EXPECT_EQ(s.clear.ignored_tp, 1u);
+  EXPECT_DOUBLE_EQ(s.clear.mota, 1.0);
+  EXPECT_EQ(s.trackeval.tracker_dets, 1u);
+}
+
 TEST(Mot, SequencesAreCombined) {
   // Sequence A: the OneIdSwitch case (6 gt, 1 switch); sequence B: 4 perfectly tracked frames.
   MotSequence a(6);

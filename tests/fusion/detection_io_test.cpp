@@ -31,6 +31,8 @@ TEST(DetectionClass, KittiAndCocoNames) {
   EXPECT_EQ(detection_class(det(0, {}, "Car")), ObjectClass::Car);
   EXPECT_EQ(detection_class(det(0, {}, "car")), ObjectClass::Car);
   EXPECT_EQ(detection_class(det(0, {}, "person")), ObjectClass::Pedestrian);
+  // Not KITTI tracking's sitting person: a camera detector's "Person" is any person.
+  EXPECT_EQ(detection_class(det(0, {}, "Person")), ObjectClass::Pedestrian);
   EXPECT_EQ(detection_class(det(0, {}, "bicycle")), ObjectClass::Cyclist);
   EXPECT_EQ(detection_class(det(0, {}, "boat")), ObjectClass::Boat);
   EXPECT_EQ(detection_class(det(0, {}, "Person_sitting")), ObjectClass::PersonSitting);

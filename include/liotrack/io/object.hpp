@@ -24,6 +24,10 @@ enum class ObjectClass : std::uint8_t {
   DontCare,
   Boat,
   Buoy,
+  /// "Person": how KITTI's tracking label files spell a sitting person (the object
+  /// benchmark's Person_sitting). TrackEval takes it as Pedestrian's distractor; the devkit
+  /// does not load it (docs/metrics.md).
+  Person,
 };
 
 /// KITTI spelling ("Car", "Person_sitting", "DontCare", ...); "Unknown" for Unknown.
