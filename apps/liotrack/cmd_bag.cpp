@@ -47,7 +47,7 @@ void add_convert_source(CLI::App& parent, const std::string& name, const std::st
   auto o = std::make_shared<ConvertOpts>();
   auto* cmd = parent.add_subcommand(name, help);
   add_options(*cmd, *o);
-  cmd->add_option("--frames", o->input.frames, "convert the first N frames (0 = all)");
+  cmd->add_option("--frames", o->input.frames, "convert the first N frames (0 = all)")->check(CLI::Range(0, 1000000));
   cmd->add_option("--out-bag", o->out_bag, "the bag to write")->required();
   add_common_options(*cmd, o->common);
   add_config_help<ConvertRunConfig>(*cmd);

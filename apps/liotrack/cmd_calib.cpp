@@ -116,7 +116,13 @@ void register_calib(CLI::App& app) {
       P << i[0], 0.0, i[2], 0.0, 0.0, i[1], i[3], 0.0, 0.0, 0.0, 1.0, 0.0;
     }
     const Correspondences c = read_correspondences(o->correspondences);
-    const ExtrinsicCalibrationResult r = calibrate_extrinsic(c.points, c.pixels, P, cfg);
+    const ExtrinsicCalibrationResult r = [&] {
+      try {
+        return calibrate_extrinsic(c.points, c.pixels, P, cfg);
+      } catch (const std::invalid_argument& e) {
+        throw InputError(o->correspondences, e.what());
+      }
+    }();
     // The estimate maps LiDAR points into the frame of P (the rectified camera for KITTI).
     const SE3 T_cam_lidar = SE3(SO3::from_matrix(R0.transpose()), Vec3::Zero()) * r.T_cam_lidar;
     const Vec3 rpy = T_cam_lidar.so3().rpy() * 180.0 / std::numbers::pi;

@@ -22,11 +22,14 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--scene", o->demo.scene, "driving scene: urban|highway|intersection")
       ->check(CLI::IsMember({"urban", "highway", "intersection"}))
       ->capture_default_str();
-  cmd->add_option("--frames", o->demo.frames, "LiDAR sweeps of the driving scene")->capture_default_str();
+  cmd->add_option("--frames", o->demo.frames, "LiDAR sweeps of the driving scene")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--harbour-frames", o->demo.harbour_frames, "sweeps of the harbour scene (0 = skip it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   cmd->add_option("--seed", o->demo.seed, "simulator seed")->capture_default_str();
-  cmd->add_option("--out", o->demo.out, "output folder")->capture_default_str();
+  cmd->add_option("--out", o->demo.out, "output folder")->capture_default_str()->check(output_folder());
   add_common_options(*cmd, o->common);
   add_config_help<DemoConfig>(*cmd);
   cmd->callback([o] {

@@ -177,11 +177,11 @@ void register_eval_kitti(CLI::App& parent) {
   auto o = std::make_shared<Opts>();
   auto* cmd = parent.add_subcommand("kitti", "the real-data table: odometry modes on 0000, tracking with OXTS/LIO/no poses");
   cmd->add_option("--data", o->data, "KITTI tracking root (…/kitti-tracking)")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--out", o->out, "output folder")->required()->check(output_folder());
   cmd->add_option("--sequences", o->sequences, "tracking sequences (default: the ten of the data README)")
       ->delimiter(',');
   cmd->add_option("--odometry-sequence", o->odometry_sequence, "sequence with LiDAR sweeps")->capture_default_str();
-  cmd->add_option("--frames", o->frames, "use the first N frames of every sequence (0 = all)");
+  cmd->add_option("--frames", o->frames, "use the first N frames of every sequence (0 = all)")->check(CLI::Range(0, 1000000));
   cmd->add_flag("--no-tracking", o->no_tracking, "no tracking rows");
   cmd->add_flag("--no-fusion", o->no_fusion, "no camera-LiDAR fusion rows");
   cmd->add_flag("--no-report", o->no_report, "skip the HTML report");

@@ -141,6 +141,17 @@ void add_rows(const ObstacleEvaluation& ev, std::vector<std::vector<std::string>
 
 }  // namespace
 
+// A COCO file's boxes whose image_id names no frame of the data set are reported, not used.
+std::vector<Detection2D> boxes_of_frames(std::vector<Detection2D> boxes, std::size_t frames, const std::string& file) {
+  const auto outside = std::erase_if(boxes, [&](const Detection2D& d) {
+    return d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= frames;
+  });
+  if (outside > 0) {
+    spdlog::warn("fuse: {}: {} boxes have an image_id outside the {} frames; not used", file, outside, frames);
+  }
+  return boxes;
+}
+
 void register_fuse(CLI::App& app) {
   struct Opts {
     CommonOptions common;
@@ -163,7 +174,7 @@ void register_fuse(CLI::App& app) {
                   "pointrcnn (KITTI) | FILE.json (COCO; with --sim it replaces detections_2d.json)");
   cmd->add_option("--poses", o->poses, "telemetry (GNSS/OXTS -> UTM -> NED) | oxts (ground truth) | none | FILE (TUM)")
       ->capture_default_str();
-  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--out", o->out, "output folder")->required()->check(output_folder());
   cmd->add_flag("!--no-report", o->report, "skip the HTML report");
   add_common_options(*cmd, o->common);
   add_config_help<FuseConfig>(*cmd);
@@ -193,7 +204,7 @@ void register_fuse(CLI::App& app) {
         CocoReadOptions ro;
         ro.image_width = cam.width;
         ro.image_height = cam.height;
-        index.emplace(read_coco_detections(o->boxes, ro, warn));
+        index.emplace(boxes_of_frames(read_coco_detections(o->boxes, ro, warn), k->size(), o->boxes));
       }
       data = std::move(k);
     } else {
@@ -202,7 +213,7 @@ void register_fuse(CLI::App& app) {
         throw CLI::ValidationError("--boxes", o->boxes + " needs --kitti (--sim uses detections_2d.json or FILE.json)");
       }
       if (!o->boxes.empty()) {
-        index.emplace(read_coco_detections(o->boxes, {}, warn));
+        index.emplace(boxes_of_frames(read_coco_detections(o->boxes, {}, warn), data->size(), o->boxes));
       }
     }
     if (!data->calibration().camera) throw InputError(is_kitti ? o->kitti : o->sim, "the data set has no camera");

@@ -33,7 +33,7 @@ void register_run(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   auto* cmd = app.add_subcommand("run", "LiDAR(-inertial) odometry and multi-object tracking on a data set");
   add_input_options(*cmd, o->input);
-  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--out", o->out, "output folder")->required()->check(output_folder());
   cmd->add_option("--detections", o->detections,
                   "objects to track: auto (the data set's 3D detections, else the classical detector), dataset, "
                   "classical (the model-free LiDAR detector), none")
@@ -78,6 +78,9 @@ void register_run(CLI::App& app) {
 
     const auto warnings = log_warnings("run");
     const auto dataset = open_input(o->input, cfg.input, warnings);
+    if (!dataset->info().has_lidar) {
+      throw InputError(input_name(o->input), "the data set has no LiDAR sweeps: nothing to run the odometry on");
+    }
     RunOptions ro;
     ro.name = input_name(o->input);
     ro.out = o->out;

@@ -22,8 +22,8 @@ void register_sim(CLI::App& app) {
   cmd->add_option("scene", o->scene, "urban|highway|intersection|harbour (the preset the config starts from)")
       ->check(CLI::IsMember({"urban", "highway", "intersection", "harbour"}))
       ->capture_default_str();
-  cmd->add_option("--out", o->out, "output folder (created; see docs/simulator.md for its layout)")->required();
-  cmd->add_option("--frames", o->frames, "number of LiDAR sweeps (sets duration = frames / rate)");
+  cmd->add_option("--out", o->out, "output folder (created; see docs/simulator.md for its layout)")->required()->check(output_folder());
+  cmd->add_option("--frames", o->frames, "number of LiDAR sweeps (sets duration = frames / rate)")->check(CLI::Range(0, 1000000));
   cmd->add_option("--lidar", o->lidar, "LiDAR preset: hdl64|vlp16|helios32 (before --config/--set)")
       ->check(CLI::IsMember({"hdl64", "vlp16", "helios32"}));
   add_common_options(*cmd, o->common);

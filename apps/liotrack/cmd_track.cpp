@@ -375,7 +375,7 @@ void register_track(CLI::App& app) {
                   "kitti_pointrcnn (TrackerConfig::kitti_pointrcnn, tuned on KITTI) or default (::preset)");
   cmd->add_flag("--ablation", o->ablation, "run every --methods on every input and write ablation.{json,md}");
   cmd->add_option("--methods", o->methods, "methods of --ablation (comma-separated)")->delimiter(',');
-  cmd->add_option("--out", o->out, "output folder")->required();
+  cmd->add_option("--out", o->out, "output folder")->required()->check(output_folder());
   cmd->add_flag("--no-report", o->no_report, "skip the HTML run report");
   add_common_options(*cmd, o->common);
   add_config_help<TrackCommandConfig>(*cmd);

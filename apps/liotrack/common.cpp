@@ -2,10 +2,23 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 
+#include <filesystem>
 #include <map>
 #include <mutex>
 
 namespace liotrack::cli {
+
+CLI::Validator output_folder() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        std::error_code ec;
+        if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec)) {
+          return "'" + path + "' is a file, not a folder";
+        }
+        return {};
+      },
+      "FOLDER");
+}
 
 void add_common_options(CLI::App& cmd, CommonOptions& opts) {
   cmd.add_option("--config", opts.config_files, "YAML configuration file(s), applied in order")

@@ -24,6 +24,10 @@ struct CommonOptions {
 /// Adds --config, --set, --verbose, --quiet, --print-config to a subcommand.
 void add_common_options(CLI::App& cmd, CommonOptions& opts);
 
+/// Validator of an output folder: it may exist (as a folder) or not (it is created), but not as
+/// a file; checked while parsing, before any input is read.
+CLI::Validator output_folder();
+
 /// Configures spdlog from --verbose/--quiet (stderr, no timestamps).
 void setup_logging(const CommonOptions& opts);
 

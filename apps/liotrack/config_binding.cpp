@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 
 namespace liotrack::cli {
 
@@ -62,8 +63,16 @@ std::string closest_key(const std::string& key, const std::set<std::string>& kno
 }
 
 void YamlReader::check_unknown() const {
+  // yaml-cpp keeps a key given twice in one mapping and reads the first: the second would be
+  // ignored without a word.
+  std::map<std::string, std::size_t> seen;  // key -> line
   for (const auto& kv : node_) {
     const std::string k = kv.first.as<std::string>();
+    const std::size_t line = node_line(kv.first);
+    if (const auto [it, fresh] = seen.emplace(k, line); !fresh) {
+      throw YamlKeyError(join_key(prefix_, k), "given twice in one mapping (first on line " + std::to_string(it->second) + ")",
+                         line);
+    }
     if (known_.count(k)) continue;
     std::string msg = "unknown key";
     const std::string near = closest_key(k, known_);

@@ -21,7 +21,7 @@ void add_input_options(CLI::App& cmd, InputOptions& o) {
   cmd.add_option("--sim", o.sim, "a folder written by `liotrack sim`")->check(CLI::ExistingDirectory);
   cmd.add_option("--sim-scene", o.sim_scene, "simulate this scene in memory: urban|highway|intersection|harbour")
       ->check(CLI::IsMember({"urban", "highway", "intersection", "harbour"}));
-  cmd.add_option("--frames", o.frames, "use the first N frames (0 = all)");
+  cmd.add_option("--frames", o.frames, "use the first N frames (0 = all)")->check(CLI::Range(0, 1000000));
 #ifdef LIOTRACK_HAVE_ROSBAG
   cmd.add_option("--bag", o.bag, "a ROS 1 bag (topics: bag.lidar_topic, bag.imu_topic, ...)")
       ->check(CLI::ExistingFile);

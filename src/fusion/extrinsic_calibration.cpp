@@ -170,6 +170,14 @@ ExtrinsicCalibrationResult calibrate_extrinsic(std::span<const Vec3> X, std::spa
     out.T_cam_lidar = SE3(SO3(Quat(q[3], q[0], q[1], q[2])), Vec3(t[0], t[1], t[2]));
   }
   out.residuals = reprojection_residuals(X, u, P, out.T_cam_lidar);
+  // Points behind the camera have no reprojection: the correspondences cannot come from this
+  // camera (say, LiDAR points of the opposite side), and no pose explains them.
+  const auto behind = std::count_if(out.residuals.begin(), out.residuals.end(), [](const Vec2& r) { return !r.allFinite(); });
+  if (behind > 0) {
+    throw std::invalid_argument("calibrate_extrinsic: " + std::to_string(behind) + " of " + std::to_string(X.size()) +
+                                " points lie behind the camera with the best pose found; check that the points and "
+                                "pixels correspond (x, y, z in the LiDAR frame, u, v in the image)");
+  }
   out.rms_px = rms(out.residuals);
   for (const Vec2& r : out.residuals) out.max_px = std::max(out.max_px, r.norm());
   return out;

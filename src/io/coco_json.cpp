@@ -88,6 +88,8 @@ std::vector<Detection2D> read_coco_detections(const std::filesystem::path& path,
     root = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(p, line_of_byte(text, e.byte), std::string("invalid JSON: ") + e.what());
+  } catch (const json::exception& e) {  // e.g. a number beyond double's range
+    throw InputError(p, std::string("invalid JSON: ") + e.what());
   }
   const json* entries = nullptr;
   std::string list_name;

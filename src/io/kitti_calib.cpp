@@ -1,6 +1,8 @@
 #include "liotrack/io/kitti_calib.hpp"
 
 #include <array>
+#include <cstdio>
+#include <utility>
 #include <optional>
 #include <string>
 #include <vector>
@@ -126,6 +128,20 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
   assign_row_major(calib.R0_rect, values[4]);
   assign_row_major(calib.Tr_velo_to_cam, values[5]);
   assign_row_major(calib.Tr_imu_to_velo, values[6]);
+  // The rotations must be rotations (the files give them to ~1e-6): a zeroed or scaled one
+  // would quietly change every transform built from it.
+  const std::array<std::pair<std::size_t, Mat3>, 3> rotations{{{4, calib.R0_rect},
+                                                               {5, calib.Tr_velo_to_cam.leftCols<3>()},
+                                                               {6, calib.Tr_imu_to_velo.leftCols<3>()}}};
+  for (const auto& [k, R] : rotations) {
+    const double off = (R * R.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff();
+    if (!(off <= 1e-3) || !(R.determinant() > 0.0)) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "max |R R^T - I| = %.3g, det = %.3g", off, R.determinant());
+      throw InputError(p, found_line[k], "key '" + std::string(keys[k].names[0]) +
+                                             "': its 3x3 rotation is not a rotation (" + buf + ")");
+    }
+  }
   return calib;
 }
 

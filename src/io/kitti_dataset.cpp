@@ -1,6 +1,7 @@
 #include "liotrack/io/kitti_dataset.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -32,6 +33,31 @@ std::size_t count_numbered(const fs::path& dir, int digits, const char* ext) {
   std::size_t n = 0;
   while (io_detail::is_file(dir / numbered(n, digits, ext))) ++n;
   return n;
+}
+
+// A packet far from the one before it (more than kMaxOxtsStep in one frame: 100 m/s at 10 Hz)
+// is a GPS jump, not motion: reported once per file, with the first one's packet number and
+// the count. The poses are kept as they are (they are the reference).
+void warn_oxts_jumps(const fs::path& file, const std::vector<SE3>& T_world_imu, const WarningSink& warnings) {
+  constexpr double kMaxOxtsStep = 10.0;  // m
+  std::size_t count = 0;
+  std::size_t first = 0;
+  double first_step = 0.0;
+  for (std::size_t i = 1; i < T_world_imu.size(); ++i) {
+    const double step = (T_world_imu[i].translation() - T_world_imu[i - 1].translation()).norm();
+    if (step > kMaxOxtsStep) {
+      if (count++ == 0) {
+        first = i;
+        first_step = step;
+      }
+    }
+  }
+  if (count > 0) {
+    warn(warnings, file.string() + ": packet " + std::to_string(first) + " (0-based) lies " +
+                       std::to_string(static_cast<long long>(std::round(first_step))) + " m from the one before it (" +
+                       std::to_string(count) + " steps of more than 10 m in one frame): a GPS jump? The "
+                       "ground-truth poses there are wrong");
+  }
 }
 
 PointCloud load_sweep(const fs::path& file, bool drop_origin, bool derive_time, const KittiSweepConfig& sweep,
@@ -93,11 +119,17 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   const Camera& camera = *calibration_.camera;
 
   std::size_t n_oxts = 0;
-  if (const fs::path oxts = split / "oxts" / (sequence + ".txt"); io_detail::is_file(oxts)) {
+  const fs::path oxts = split / "oxts" / (sequence + ".txt");
+  if (io_detail::is_file(oxts)) {
     oxts_ = read_oxts_tracking(oxts);
     T_world_imu_ = oxts_to_poses(oxts_);
     n_oxts = oxts_.size();
     info_.has_imu = info_.has_gnss = info_.has_gt_poses = n_oxts > 0;
+    warn_oxts_jumps(oxts, T_world_imu_, warnings_);
+  }
+  if (n_oxts == 0) {
+    warn(warnings_, oxts.string() + ": " + (io_detail::is_file(oxts) ? "no packets" : "missing") +
+                        ": no IMU, GNSS or ground-truth poses for sequence " + sequence);
   }
   std::size_t n_sweeps = 0;
   velodyne_dir_ = split / "velodyne" / sequence;
@@ -125,9 +157,20 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
   // Frame count: the OXTS packets (one a frame) or else the sweeps or labels.
   std::size_t n = n_oxts > 0 ? n_oxts : (n_sweeps > 0 ? n_sweeps : n_labels);
   if (info_.has_lidar && n_sweeps != n) {
+    // The sweeps are counted from 000000.bin on: name the first one missing.
+    const std::string missing = n_sweeps < n ? " (" + (velodyne_dir_ / numbered(n_sweeps, 6, ".bin")).string() + " is missing)" : "";
     warn(warnings_, info_.name + ": " + std::to_string(n_sweeps) + " sweeps for " + std::to_string(n) +
-                        " frames; using the first " + std::to_string(std::min(n, n_sweeps)));
+                        " frames" + missing + "; using the first " + std::to_string(std::min(n, n_sweeps)));
     n = std::min(n, n_sweeps);
+  }
+  if (n_labels > n && n > 0) {
+    warn(warnings_, (split / "label_02" / (sequence + ".txt")).string() + ": labels up to frame " +
+                        std::to_string(n_labels - 1) + ", but the sequence has " + std::to_string(n) +
+                        " frames: the later ones are not used");
+  }
+  if (detections_.size() > n && n > 0) {
+    warn(warnings_, info_.name + ": detections up to frame " + std::to_string(detections_.size() - 1) +
+                        ", but the sequence has " + std::to_string(n) + " frames: the later ones are not used");
   }
   if (config_.max_frames > 0) n = std::min(n, config_.max_frames);
   info_.num_frames = n;

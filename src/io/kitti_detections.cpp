@@ -49,8 +49,7 @@ std::vector<Object3D> read_kitti_detections(const std::filesystem::path& path, c
     }
     double v[kColumns];
     for (std::size_t c = 2; c < kColumns; ++c) v[c] = io_detail::parse_double(t[c], at, kNames[c]);
-    const long long frame = io_detail::parse_int(t[0], at, "frame");
-    if (frame < 0) throw InputError(p, li + 1, "field 'frame': negative frame index");
+    const int frame = io_detail::parse_frame_index(t[0], at);
     const long long code = io_detail::parse_int(t[1], at, "type");
     const auto cls = ab3dmot_class(static_cast<int>(code));
     if (!cls) {

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "liotrack/core/errors.hpp"
 #include "liotrack/io/box_projection.hpp"
@@ -45,8 +46,7 @@ std::vector<KittiLabel> read_kitti_labels(const std::filesystem::path& path) {
                                       std::to_string(t.size()));
     }
     KittiLabel L;
-    L.frame = static_cast<int>(parse_int(t[0], at, "frame"));
-    if (L.frame < 0) throw InputError(p, li + 1, "field 'frame': negative frame index");
+    L.frame = io_detail::parse_frame_index(t[0], at);
     L.track_id = static_cast<int>(parse_int(t[1], at, "track_id"));
     const auto cls = class_from_string(t[2]);
     if (!cls) throw InputError(p, li + 1, "field 'type': unknown object type '" + std::string(t[2]) + "'");
@@ -61,6 +61,12 @@ std::vector<KittiLabel> read_kitti_labels(const std::filesystem::path& path) {
     L.h = parse_double(t[10], at, "h");
     L.w = parse_double(t[11], at, "w");
     L.l = parse_double(t[12], at, "l");
+    // DontCare lines carry -1000 placeholders; every other box has a size.
+    for (const auto& [v, name, tok] : {std::tuple{L.h, "h", t[10]}, std::tuple{L.w, "w", t[11]}, std::tuple{L.l, "l", t[12]}}) {
+      if (L.type != ObjectClass::DontCare && v < 0.0) {
+        throw InputError(p, li + 1, std::string("field '") + name + "': '" + std::string(tok) + "' is a negative size");
+      }
+    }
     L.location = {parse_double(t[13], at, "x"), parse_double(t[14], at, "y"), parse_double(t[15], at, "z")};
     L.rotation_y = parse_double(t[16], at, "rotation_y");
     if (t.size() == 18) L.score = parse_double(t[17], at, "score");

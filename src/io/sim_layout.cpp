@@ -102,6 +102,8 @@ SimLayoutMeta read_sim_meta(const fs::path& path) {
     const auto upto = text.substr(0, std::min<std::size_t>(e.byte, text.size()));
     throw InputError(p, static_cast<std::size_t>(std::count(upto.begin(), upto.end(), '\n')) + 1,
                      std::string("invalid JSON: ") + e.what());
+  } catch (const json::exception& e) {
+    throw InputError(p, std::string("invalid JSON: ") + e.what());
   }
   auto get = [&](const char* key, auto& out) {
     if (!j.contains(key)) throw InputError(p, std::string("missing field '") + key + "'");
@@ -115,7 +117,11 @@ SimLayoutMeta read_sim_meta(const fs::path& path) {
   get("name", m.name);
   get("scene", m.scene);
   get("seed", m.seed);
-  get("num_frames", m.num_frames);
+  // Read signed: a negative count would wrap around as an unsigned one.
+  long long num_frames = 0;
+  get("num_frames", num_frames);
+  if (num_frames < 0) throw InputError(p, "field 'num_frames': " + std::to_string(num_frames) + " is negative");
+  m.num_frames = static_cast<std::size_t>(num_frames);
   get("lidar_rate", m.lidar_rate);
   get("imu_rate", m.imu_rate);
   get("gnss_rate", m.gnss_rate);
@@ -264,7 +270,7 @@ std::vector<Object3D> read_objects_csv(const fs::path& path) {
   return out;
 }
 
-SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warnings) : dir_(dir) {
+SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warnings) : dir_(dir), warnings_(warnings) {
   meta_ = read_sim_meta(dir / "meta.json");
   stamps_ = read_times(dir / "times.txt");
   if (stamps_.size() != meta_.num_frames) {
@@ -330,9 +336,17 @@ SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warni
     CocoReadOptions opt;
     opt.image_width = meta_.image_width;
     opt.image_height = meta_.image_height;
+    std::size_t outside = 0;
     for (const auto& d : read_coco_detections(dir / "detections_2d.json", opt, warnings)) {
-      if (d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= n) continue;
+      if (d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= n) {
+        ++outside;
+        continue;
+      }
       detections_2d_[static_cast<std::size_t>(d.image_id)].push_back(d);
+    }
+    if (outside > 0) {
+      warn(warnings, (dir / "detections_2d.json").string() + ": " + std::to_string(outside) +
+                         " boxes have an image_id outside the " + std::to_string(n) + " frames; not used");
     }
   }
 }
@@ -345,7 +359,7 @@ Frame SimLayoutDataset::frame(std::size_t i) const {
   Frame f;
   f.index = i;
   f.stamp = stamps_[i];
-  f.cloud = read_pcd(dir_ / "velodyne" / numbered(i));
+  f.cloud = read_pcd(dir_ / "velodyne" / numbered(i), PcdReadOptions{}, warnings_);
   const double t_prev = i == 0 ? -1e300 : stamps_[i - 1];
   for (const auto& s : imu_) {
     if (s.t > t_prev && s.t <= f.stamp) f.imu.push_back(s);

@@ -13,9 +13,9 @@ namespace liotrack::io_detail {
 namespace {
 
 [[noreturn]] void fail(const Where& where, std::string_view field, std::string_view token,
-                       const char* what) {
+                       std::string_view what) {
   throw InputError(where.path, where.line,
-                   "field '" + std::string(field) + "': '" + std::string(token) + "' " + what);
+                   "field '" + std::string(field) + "': '" + std::string(token) + "' " + std::string(what));
 }
 
 }  // namespace
@@ -118,6 +118,15 @@ long long parse_int(std::string_view token, const Where& where, std::string_view
   }
   if (ec == std::errc::result_out_of_range) fail(where, field, token, "is out of range");
   return v;
+}
+
+int parse_frame_index(std::string_view token, const Where& where, std::string_view field) {
+  const long long v = parse_int(token, where, field);
+  if (v < 0) fail(where, field, token, "is a negative frame index");
+  if (v > kMaxFrameIndex) {
+    fail(where, field, token, "is beyond the largest frame index " + std::to_string(kMaxFrameIndex));
+  }
+  return static_cast<int>(v);
 }
 
 std::string format_double(double v) {

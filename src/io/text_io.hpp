@@ -47,6 +47,13 @@ double parse_double(std::string_view token, const Where& where, std::string_view
 /// An integer (no fraction, no exponent); InputError naming the field otherwise.
 long long parse_int(std::string_view token, const Where& where, std::string_view field);
 
+/// Largest frame index the per-frame text formats accept (label_02, PointRCNN detections): 28 h
+/// at 10 Hz. Readers and metrics hold one slot per frame, so a corrupt index (say 2e9) would
+/// otherwise ask for gigabytes.
+inline constexpr long long kMaxFrameIndex = 1'000'000;
+/// A frame index in [0, kMaxFrameIndex]; InputError naming the field otherwise.
+int parse_frame_index(std::string_view token, const Where& where, std::string_view field = "frame");
+
 /// Shortest text that reads back to exactly `v` (std::to_chars); "nan"/"inf"/"-inf" as such.
 std::string format_double(double v);
 /// Fixed notation with `decimals` digits (KITTI style, e.g. "%.6f").

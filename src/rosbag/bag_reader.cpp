@@ -233,12 +233,12 @@ void BagReader::Impl::scan() {
             const std::size_t n = scan_chunk_records(i, part, true, true);
             warn(warnings, path_str + ": the bag ends mid-chunk (chunk " + std::to_string(i) + " at byte " +
                                std::to_string(rec) + ", " + std::to_string(have) + " of " + std::to_string(dl) +
-                               " bytes; truncated): recovered " + std::to_string(n) +
+                               " bytes; truncated, or a corrupt chunk length): recovered " + std::to_string(n) +
                                " complete messages of that chunk");
           } else {
             warn(warnings, path_str + ": the bag ends mid-chunk (" + c.compression + " chunk " +
                                std::to_string(i) + " at byte " + std::to_string(rec) + ", " + std::to_string(have) +
-                               " of " + std::to_string(dl) + " bytes; truncated): the chunk is dropped");
+                               " of " + std::to_string(dl) + " bytes; truncated, or a corrupt chunk length): the chunk is dropped");
           }
           break;
         }

@@ -147,6 +147,25 @@ TEST(ConfigBinding, FileErrorsNameFileAndLine) {
   const auto g = liotrack::testing::write_file(dir / "bad.yaml", "a: [1, 2\n");
   EXPECT_THROW(load_config(c, {g.string()}, {}), InputError);
   EXPECT_THROW(load_config(c, {(dir / "missing.yaml").string()}, {}), InputError);
+  // A key or a section given twice in one mapping (yaml-cpp would read the first, silently).
+  const auto d = liotrack::testing::write_file(dir / "dup.yaml", "map:\n  voxel_size: 0.7\n  voxel_size: 0.9\n");
+  try {
+    load_config(c, {d.string()}, {});
+    FAIL() << "no error for a key given twice";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 3u);
+    EXPECT_NE(std::string(e.what()).find("map.voxel_size: given twice in one mapping (first on line 2)"),
+              std::string::npos)
+        << e.what();
+  }
+  const auto s = liotrack::testing::write_file(dir / "dup_section.yaml", "map:\n  voxel_size: 0.7\nname: y\nmap:\n  max_points: 3\n");
+  try {
+    load_config(c, {s.string()}, {});
+    FAIL() << "no error for a section given twice";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 4u);
+    EXPECT_NE(std::string(e.what()).find("map: given twice"), std::string::npos) << e.what();
+  }
   // validate() runs after the overrides.
   EXPECT_THROW(load_config(c, {}, {"map.voxel_size=0"}), ConfigError);
 }

@@ -108,6 +108,24 @@ TEST(ExtrinsicCalibration, BadInputs) {
     planar.u.push_back(*cam.project(p_cam));
   }
   EXPECT_THROW((void)dlt_extrinsic(planar.X, planar.u, cam.P), std::invalid_argument);
+  // The LiDAR points mirrored through the sensor (the opposite side of the car) with the same
+  // pixels: no pose puts them all in front of the camera. It used to return a pose with NaN
+  // residuals and "converged".
+  // (Intrinsics only, as `calib lidar-camera --intrinsics` builds P.)
+  Mat34 K0 = Mat34::Zero();
+  K0.leftCols<3>() = cam.P.leftCols<3>();
+  Correspondences mirrored;
+  for (const Vec3& X : simulate(cam, 40, 0.0).X) {
+    const Vec3 uvw = K0.leftCols<3>() * (cam.T_cam_lidar * X);
+    mirrored.X.push_back(-X);
+    mirrored.u.emplace_back(uvw.x() / uvw.z(), uvw.y() / uvw.z());
+  }
+  try {
+    (void)calibrate_extrinsic(mirrored.X, mirrored.u, K0);
+    ADD_FAILURE() << "no error for points behind the camera";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("behind the camera"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExtrinsicCalibration, CheckedExtrinsicRejectsNonRotations) {

@@ -92,6 +92,16 @@ TEST(KittiCalib, BadInput) {
   word.replace(word.find("P1: 700"), 7, "P1: 7x0");
   expect_error(word, "field 'P1[0]': '7x0' is not a number", 2);
   expect_error(std::string(kTrackingSpelling) + "R0_rect: 1 0 0 0 1 0 0 0 1\n", "given twice", 8);
+  // Rotations that are not rotations: zeroed, scaled, mirrored.
+  std::string zero = kTrackingSpelling;
+  zero.replace(zero.find("Tr_imu_velo: 1 0 0 -0.8 0 1 0 0.3 0 0 1"), 39, "Tr_imu_velo: 0 0 0 -0.8 0 0 0 0.3 0 0 0");
+  expect_error(zero, "key 'Tr_imu_to_velo': its 3x3 rotation is not a rotation (max |R R^T - I| = 1", 7);
+  std::string scaled = kTrackingSpelling;
+  scaled.replace(scaled.find("R_rect: 1 0 0 0 1 0 0 0 1"), 25, "R_rect: 1.01 0 0 0 1 0 0 0 1");
+  expect_error(scaled, "key 'R0_rect': its 3x3 rotation is not a rotation (max |R R^T - I| = 0.0201", 5);
+  std::string mirrored = kTrackingSpelling;
+  mirrored.replace(mirrored.find("Tr_velo_cam: 0 -1 0"), 19, "Tr_velo_cam: 0 1 0");
+  expect_error(mirrored, "det = -1", 6);
   EXPECT_THROW((void)read_kitti_calib(testing::temp_dir() / "missing.txt"), InputError);
 }
 
@@ -101,6 +111,9 @@ TEST(KittiCalib, WriteReadRoundTripIsExact) {
   for (Mat34* m : {&c.P0, &c.P1, &c.P2, &c.P3, &c.Tr_velo_to_cam, &c.Tr_imu_to_velo}) {
     for (int i = 0; i < 12; ++i) (*m)(i / 4, i % 4) = u(testing::rng()) / 7.0;
   }
+  // The two extrinsics hold rotations (the reader checks them), here random ones.
+  c.Tr_velo_to_cam.leftCols<3>() = SO3::exp(Vec3(u(testing::rng()), u(testing::rng()), u(testing::rng())) / 700.0).matrix();
+  c.Tr_imu_to_velo.leftCols<3>() = SO3::exp(Vec3(u(testing::rng()), u(testing::rng()), u(testing::rng())) / 700.0).matrix();
   c.R0_rect = SO3::exp(Vec3(0.01, -0.02, 0.003)).matrix();
   const auto f = testing::temp_dir() / "w.txt";
   write_kitti_calib(f, c);

@@ -120,6 +120,38 @@ TEST(KittiTrackingDataset, BadConfigAndMissingParts) {
   }
 }
 
+// A GPS jump in the OXTS packets (0.01 deg of latitude, 1.1 km, within one frame) and a
+// sequence without OXTS are reported (both were silent before).
+TEST(KittiTrackingDataset, OxtsJumpsAndMissingOxtsAreReported) {
+  const auto root = testing::temp_dir();
+  const auto tr = root / "training";
+  const std::string calib =
+      "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
+      "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
+      "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 1 0 0 0 0 1 0\n";
+  testing::write_file(tr / "calib" / "0007.txt", calib);
+  testing::write_file(tr / "calib" / "0008.txt", calib);
+  std::string oxts;
+  for (const char* lat : {"49", "49.00001", "49.01001", "49.01002"}) {
+    oxts += std::string(lat) + " 8.4 100 0 0 0 0 0 0 0 0 0 0 9.81 0 0 9.81 0 0 0 0 0 0 0.5 0.1 4 9 4 4 0\n";
+  }
+  testing::write_file(tr / "oxts" / "0007.txt", oxts);
+  testing::write_file(tr / "label_02" / "0008.txt", "0 3 Car 0 0 0 10 20 30 40 1.5 1.6 4 0 1.5 10 0\n");
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset ds(root, "0007", {}, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 2u);  // and the one about the layout's missing timestamps
+  // 0.01 deg of latitude: 6378137 m x 0.01 pi / 180 = 1113 m (the Mercator scale cancels).
+  EXPECT_NE(warnings[0].find("oxts/0007.txt: packet 2 (0-based) lies 1113 m from the one before it (1 steps"),
+            std::string::npos)
+      << warnings[0];
+  warnings.clear();
+  const KittiTrackingDataset none(root, "0008", {}, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("oxts/0008.txt: missing: no IMU, GNSS or ground-truth poses"), std::string::npos)
+      << warnings[0];
+  EXPECT_EQ(none.size(), 1u);  // the frames of the labels
+}
+
 // A hand-built tracking root: 3 OXTS frames but sweeps 000000 and 000002 only (000001 is
 // missing), a label file and one truncated sweep later on.
 TEST(KittiTrackingDataset, MissingSweepsAreADocumentedSkip) {
@@ -144,8 +176,13 @@ TEST(KittiTrackingDataset, MissingSweepsAreADocumentedSkip) {
   write_kitti_bin(tr / "velodyne" / "0007" / "000002.bin", c);
   std::vector<std::string> warnings;
   const KittiTrackingDataset ds(root, "0007", {}, [&](const std::string& w) { warnings.push_back(w); });
-  ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_NE(warnings[0].find("1 sweeps for 3 frames"), std::string::npos) << warnings[0];
+  ASSERT_EQ(warnings.size(), 3u);
+  EXPECT_NE(warnings[0].find("1 sweeps for 3 frames (" + (tr / "velodyne" / "0007" / "000001.bin").string() + " is missing)"),
+            std::string::npos)
+      << warnings[0];
+  // The label of frame 5 lies beyond the one frame.
+  EXPECT_NE(warnings[1].find("label_02/0007.txt: labels up to frame 5, but the sequence has 1 frames"), std::string::npos)
+      << warnings[1];
   EXPECT_EQ(ds.size(), 1u);
   const Frame f = ds.frame(0);
   EXPECT_EQ(f.cloud.size(), 1u);  // the origin point dropped

@@ -25,7 +25,8 @@ const char* kLabels =
     "0 0 Van 0 0 -1.793451 296.744956 161.752147 455.226042 292.372804 2.000000 1.823255 4.433886 -4.552284 "
     "1.858523 13.410495 -2.115488\n"
     "\n"
-    "3 7 Person_sitting 1 2 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25 0.93\n";
+    "3 7 Person_sitting 1 2 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25 0.93\n"
+    "4 8 Person 0 1 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25\n";
 
 // Ideal calibration: rectified camera x = -LiDAR y, y = -LiDAR z, z = LiDAR x.
 Camera label_ideal_camera() {
@@ -39,7 +40,7 @@ Camera label_ideal_camera() {
 
 TEST(KittiLabel, ParsesEveryColumn) {
   const auto labels = read_kitti_labels(testing::write_file(testing::temp_dir() / "l.txt", kLabels));
-  ASSERT_EQ(labels.size(), 3u);
+  ASSERT_EQ(labels.size(), 4u);
   EXPECT_EQ(labels[0].type, ObjectClass::DontCare);
   EXPECT_EQ(labels[0].track_id, -1);
   EXPECT_EQ(labels[0].bbox.x2, 245.5);
@@ -60,6 +61,9 @@ TEST(KittiLabel, ParsesEveryColumn) {
   EXPECT_EQ(p.occluded, 2);
   ASSERT_TRUE(p.score);
   EXPECT_EQ(*p.score, 0.93);
+  // KITTI tracking's own spelling of a sitting person.
+  EXPECT_EQ(labels[3].type, ObjectClass::Person);
+  EXPECT_FALSE(labels[3].score);
 }
 
 void expect_label_error(const std::string& line, const std::string& what) {
@@ -68,7 +72,7 @@ void expect_label_error(const std::string& line, const std::string& what) {
     (void)read_kitti_labels(f);
     FAIL() << "no error for " << line;
   } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), 5u) << e.what();
+    EXPECT_EQ(e.line(), 6u) << e.what();
     EXPECT_NE(e.reason().find(what), std::string::npos) << e.what();
   }
 }
@@ -81,6 +85,9 @@ TEST(KittiLabel, BadLinesNameLineAndField) {
   expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 x 1 1 1 0.1", "field 'l': 'x' is not a number");
   expect_label_error("4 1.5 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "field 'track_id'");
   expect_label_error("-4 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "negative frame");
+  // A corrupt index would make every per-frame consumer allocate gigabytes.
+  expect_label_error("2000000000 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "beyond the largest frame index 1000000");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 -1.5 1 1 1 1 1 0.1", "field 'h': '-1.5' is a negative size");
   EXPECT_THROW((void)read_kitti_labels(testing::temp_dir() / "none.txt"), InputError);
 }
 

@@ -77,6 +77,7 @@ class SimLayoutDataset : public Dataset {
 
  private:
   std::filesystem::path dir_;
+  WarningSink warnings_;  ///< for the sweeps, read frame by frame
   SimLayoutMeta meta_;
   DatasetInfo info_;
   Calibration calibration_;
