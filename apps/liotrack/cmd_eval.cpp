@@ -122,6 +122,13 @@ void register_eval_traj(CLI::App& parent) {
     std::string align_name;
     for (const auto& [a, n] : kAlignmentNames)
       if (a == cfg.ape.alignment) align_name = std::string(n);
+    if (!ape.alignment.rotation_determined) {
+      const Vec3& e = ape.alignment.reference_extent;
+      spdlog::warn("eval traj: the reference positions are nearly on a line (extents {:.2f} / {:.3f} / {:.3f} m): the {} "
+                   "fit's roll about it follows the noise, so its aligned rotation errors are not the estimate's; "
+                   "the unaligned ones are",
+                   e[0], e[1], e[2], align_name);
+    }
     add_stats_row(t, "APE translation [m]", ape_raw.translation);
     add_stats_row(t, "APE rotation [deg]", ape_raw.rotation);
     add_stats_row(t, "APE translation [m], " + align_name + "-aligned", ape.translation);

@@ -44,6 +44,10 @@ void flatten(const ApeResult& r, std::string_view prefix, FlatMetrics& out) {
   flatten(r.translation, key(prefix, "translation_m"), out);
   flatten(r.rotation, key(prefix, "rotation_deg"), out);
   add(out, prefix, "scale", r.alignment.scale);
+  add(out, prefix, "reference_extent_m.0", r.alignment.reference_extent[0]);
+  add(out, prefix, "reference_extent_m.1", r.alignment.reference_extent[1]);
+  add(out, prefix, "reference_extent_m.2", r.alignment.reference_extent[2]);
+  add(out, prefix, "rotation_determined", r.alignment.rotation_determined ? 1.0 : 0.0);
   add(out, prefix, "unmatched_ref", static_cast<double>(r.unmatched_ref));
   add(out, prefix, "unmatched_est", static_cast<double>(r.unmatched_est));
 }

@@ -1,3 +1,6 @@
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "liotrack/eval/trajectory_association.hpp"
@@ -28,6 +31,17 @@ AlignmentTransform align_estimate(AssociatedPoses& poses, Alignment alignment) {
           alignment == Alignment::SE3 ? align_se3(source, target) : align_sim3(source, target);
       a.T_ref_est = fit.T_target_source;
       a.scale = alignment == Alignment::SE3 ? 1.0 : fit.scale;
+      // How well the positions fix the rotation: their spread across the main direction.
+      Vec3 mean = Vec3::Zero();
+      for (const Vec3& p : target) mean += p;
+      mean /= static_cast<double>(target.size());
+      Mat3 C = Mat3::Zero();
+      for (const Vec3& p : target) C += (p - mean) * (p - mean).transpose();
+      C /= static_cast<double>(target.size());
+      const Vec3 ev = Eigen::SelfAdjointEigenSolver<Mat3>(C, Eigen::EigenvaluesOnly).eigenvalues();  // ascending
+      a.reference_extent = Vec3(std::sqrt(std::max(ev[2], 0.0)), std::sqrt(std::max(ev[1], 0.0)),
+                                std::sqrt(std::max(ev[0], 0.0)));
+      a.rotation_determined = a.reference_extent[1] >= AlignmentTransform::kMinExtentRatio * a.reference_extent[0];
       break;
     }
   }

@@ -102,7 +102,14 @@ std::string trajectory_section(SectionContext& ctx) {
     Figure fr("APE rotation over time", "t - t0 [s]", "rotation error [deg]");
     fr.set_legend(false);
     fr.add(LineSeries{.xy = over_time(d.ape->stamps, d.ape->rotation_errors), .color = Color::categorical(4)});
-    h += ctx.figure(fr, "ape_rotation", "Absolute rotation error per pose over time", 0.6);
+    std::string rot_caption = "Absolute rotation error per pose over time";
+    if (!d.ape->alignment.rotation_determined) {
+      const Vec3& e = d.ape->alignment.reference_extent;
+      rot_caption += ". The reference is nearly straight (extents " + format_number(e[0]) + " / " + format_number(e[1]) +
+                     " m): the alignment's roll about it is fitted to noise and dominates these errors; metrics.json's "
+                     "ape_origin.rotation_deg (anchored at the first pose) is the estimate's own";
+    }
+    h += ctx.figure(fr, "ape_rotation", rot_caption, 0.6);
   }
   h += "</div>\n";
 

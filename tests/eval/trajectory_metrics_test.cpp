@@ -124,6 +124,37 @@ TEST(Ape, RotatedSquareUnalignedAndAligned) {
   }
 }
 
+TEST(Ape, AlignmentOnANearlyStraightPathReportsTheRollAsUndetermined) {
+  // The square: by symmetry var x = var y = 670 / 40 = 16.75 m^2 (sums by hand: 85 + 250 + 85 +
+  // 250 about the mean 5) and cov xy = 0, so the extents are (sqrt 16.75, sqrt 16.75, 0).
+  ApeConfig se3;
+  se3.alignment = Alignment::SE3;
+  const ApeResult sq = evaluate_ape(square(), square(), se3);
+  EXPECT_NEAR(sq.alignment.reference_extent[0], std::sqrt(16.75), 1e-9);
+  EXPECT_NEAR(sq.alignment.reference_extent[1], std::sqrt(16.75), 1e-9);
+  EXPECT_NEAR(sq.alignment.reference_extent[2], 0.0, 1e-9);
+  EXPECT_TRUE(sq.alignment.rotation_determined);
+  // 40 m straight with +-2 cm of sideways wiggle (extents 11.5 m and 0.014 m): the fit's roll
+  // about the path follows the estimate's 1 cm of noise, and the aligned rotation errors show
+  // degrees that the estimate (whose headings are exact) does not have.
+  Trajectory ref;
+  Trajectory est;
+  for (int i = 0; i < 40; ++i) {
+    const double s = i % 2 == 0 ? 1.0 : -1.0;
+    ref.push_back(0.1 * i, SE3::from_translation({1.0 * i, 0.02 * std::sin(i), 0.0}));
+    est.push_back(0.1 * i, SE3::from_translation({1.0 * i, 0.02 * std::sin(i), 0.01 * s}));
+  }
+  const ApeResult r = evaluate_ape(ref, est, se3);
+  EXPECT_FALSE(r.alignment.rotation_determined);
+  EXPECT_NEAR(r.alignment.reference_extent[0], std::sqrt((40.0 * 40.0 - 1.0) / 12.0), 1e-3);
+  EXPECT_LT(r.alignment.reference_extent[1], 0.02);
+  EXPECT_GT(r.rotation.rmse, 1.0) << r.rotation.rmse;  // deg (1.26 here): the roll fitted to the noise
+  ApeConfig none;
+  none.alignment = Alignment::None;
+  EXPECT_NEAR(evaluate_ape(ref, est, none).rotation.max, 0.0, 1e-12);
+  EXPECT_TRUE(evaluate_ape(ref, est, none).alignment.rotation_determined);  // no fit, nothing to flag
+}
+
 TEST(Ape, Sim3RecoversScale) {
   const Trajectory ref = square();
   const Trajectory est = transformed(ref, SE3::from_xyz_yaw({5, -1, 0}, -0.4), 0.5);  // half size

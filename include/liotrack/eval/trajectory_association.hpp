@@ -63,6 +63,14 @@ inline constexpr EnumNames<Alignment, 4> kAlignmentNames{{
 struct AlignmentTransform {
   SE3 T_ref_est;        ///< rotation and translation of the fit
   double scale = 1.0;   ///< 1 unless Sim3
+  /// se3 / sim3: principal extents of the reference positions of the fit (m, the square roots
+  /// of their covariance's eigenvalues, largest first); zero otherwise.
+  Vec3 reference_extent = Vec3::Zero();
+  /// False for se3 / sim3 fits on nearly collinear positions (second extent below
+  /// kMinExtentRatio of the first): the rotation about that line is fitted to noise, and so
+  /// are the aligned rotation errors (a straight drive: several degrees that are not there).
+  bool rotation_determined = true;
+  static constexpr double kMinExtentRatio = 0.01;
 };
 
 /// Fits the alignment on the pairs and applies it to poses.T_world_est. Umeyama needs >= 3
