@@ -196,6 +196,19 @@ void register_eval_kitti(CLI::App& parent) {
     const fs::path out_dir = o->out;
     fs::create_directories(out_dir);
     const std::string seq = o->odometry_sequence;
+    // The tracking sequences' files, checked before the odometry's minutes, not after them.
+    if (!o->no_tracking) {
+      for (const std::string& s : o->sequences.empty() ? kAllSequences : o->sequences) {
+        std::vector<fs::path> need = {root / "training" / "calib" / (s + ".txt"), root / "training" / "label_02" / (s + ".txt"),
+                                      root / "training" / "oxts" / (s + ".txt")};
+        for (const char* c : {"Car", "Pedestrian", "Cyclist"}) {
+          need.push_back(root / "detections" / (std::string("pointrcnn_") + c) / (s + ".txt"));
+        }
+        for (const fs::path& f : need) {
+          if (!fs::is_regular_file(f)) throw InputError(f.string(), "missing (tracking sequence " + s + ")");
+        }
+      }
+    }
 
     json J;
     J["data"] = root.string();

@@ -335,5 +335,17 @@ TEST(EvalKitti, MissingDataFolderIsAnError) {
   EXPECT_NE(r.err.find("nope"), std::string::npos) << r.err;
 }
 
+TEST(EvalKitti, AMissingTrackingFileIsNamedBeforeTheOdometryRuns) {
+  // Only the calibration of 0000: the labels of the tracking sequence are the first missing
+  // file (before, the error came after all the odometry runs).
+  const fs::path dir = liotrack::testing::temp_dir();
+  liotrack::testing::write_file(dir / "kitti" / "training" / "calib" / "0000.txt", "P0: 1\n");
+  const ExeResult r = run_exe("eval kitti --data " + (dir / "kitti").string() + " --sequences 0000 --out " + (dir / "o").string(), dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find((dir / "kitti" / "training" / "label_02" / "0000.txt").string() + ": missing (tracking sequence 0000)"),
+            std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace liotrack::cli
