@@ -125,8 +125,8 @@ void register_eval_traj(CLI::App& parent) {
     if (!ape.alignment.rotation_determined) {
       const Vec3& e = ape.alignment.reference_extent;
       spdlog::warn("eval traj: the reference positions are nearly on a line (extents {:.2f} / {:.3f} / {:.3f} m): the {} "
-                   "fit's roll about it follows the noise, so its aligned rotation errors are not the estimate's; "
-                   "the unaligned ones are",
+                   "fit's roll about it follows the noise, so its aligned rotation errors are not the estimate's "
+                   "(--set ape.alignment=origin anchors the reference at the first pose instead)",
                    e[0], e[1], e[2], align_name);
     }
     add_stats_row(t, "APE translation [m]", ape_raw.translation);
@@ -184,7 +184,7 @@ void register_eval_mot(CLI::App& parent) {
   cmd->add_option("--frames", o->frames,
                   "frames of each sequence, one per --gt file (the seqmap's length; default: the largest frame "
                   "index in the two files + 1)")
-      ->check(CLI::Range(1, 1000000));
+      ->check(CLI::Range(1, 1000001));
   cmd->add_option("--json", o->json, "write every number as JSON to this file");
   add_common_options(*cmd, o->common);
   add_config_help<EvalMotConfig>(*cmd);
@@ -236,7 +236,9 @@ void register_eval_mot(CLI::App& parent) {
         std::size_t seq = 0;
         if (what.starts_with("sequence ")) seq = std::strtoul(what.c_str() + 9, nullptr, 10);
         if (seq >= o->gt.size()) seq = 0;
-        throw InputError(o->tracks[seq], what + " (ground truth " + o->gt[seq] + ")");
+        const bool gt_side = what.find("ground-truth") != std::string::npos || what.find("DontCare") != std::string::npos;
+        throw InputError(gt_side ? o->gt[seq] : o->tracks[seq],
+                         what + (gt_side ? " (tracks " + o->tracks[seq] + ")" : " (ground truth " + o->gt[seq] + ")"));
       }
     }();
     TextTable t{{"class", "HOTA", "DetA", "AssA", "MOTA", "MOTP", "IDSW", "Frag", "MT", "ML", "IDF1", "sAMOTA"}, {}};

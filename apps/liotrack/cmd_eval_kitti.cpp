@@ -194,7 +194,6 @@ void register_eval_kitti(CLI::App& parent) {
     const auto warnings = log_warnings("eval kitti");
     const fs::path root = o->data;
     const fs::path out_dir = o->out;
-    fs::create_directories(out_dir);
     const std::string seq = o->odometry_sequence;
     // The tracking sequences' files, checked before the odometry's minutes, not after them.
     if (!o->no_tracking) {
@@ -209,6 +208,7 @@ void register_eval_kitti(CLI::App& parent) {
         }
       }
     }
+    fs::create_directories(out_dir);
 
     json J;
     J["data"] = root.string();

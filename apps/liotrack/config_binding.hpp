@@ -5,7 +5,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <concepts>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -83,6 +85,20 @@ T parse_scalar_impl(const YAML::Node& n, const std::string& key) {
       if (!n.IsSequence()) throw ConfigError(key, "expected a list");
       return n.as<T>();
     } else if constexpr (std::is_same_v<T, std::size_t> || std::is_same_v<T, int>) {
+      // Integers exactly first (a dumped SIZE_MAX, 18446744073709551615, does not survive a
+      // double), then through a double for forms such as 20.0 or 1e3.
+      if (n.IsScalar()) {
+        const std::string& s = n.Scalar();
+        using Wide = std::conditional_t<std::is_same_v<T, int>, long long, unsigned long long>;
+        Wide w = 0;
+        const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), w);
+        if (ec == std::errc() && ptr == s.data() + s.size() && !s.empty()) {
+          bool fits = w <= static_cast<Wide>(std::numeric_limits<T>::max());
+          if constexpr (std::is_signed_v<T>) fits = fits && w >= static_cast<Wide>(std::numeric_limits<T>::min());
+          if (!fits) throw ConfigError(key, "'" + s + "' is out of range");
+          return static_cast<T>(w);
+        }
+      }
       const double v = n.as<double>();
       if (v != static_cast<double>(static_cast<long long>(v))) throw ConfigError(key, "expected an integer");
       if (std::is_same_v<T, std::size_t> && v < 0) throw ConfigError(key, "expected a non-negative integer");

@@ -242,7 +242,9 @@ std::vector<Detection2D> kitti_image_boxes(const KittiTrackingDataset& data, boo
       d.image_id = static_cast<int>(i);
       d.bbox = *o.image_box;
       d.score = o.score;
-      d.category = std::string(to_string(o.cls));
+      // KITTI tracking's "Person" is a sitting person; "Person" in COCO would read back as
+      // any person (Pedestrian).
+      d.category = std::string(to_string(o.cls == ObjectClass::Person ? ObjectClass::PersonSitting : o.cls));
       d.track_id = labels ? o.id : -1;
       out.push_back(d);
     }

@@ -41,7 +41,8 @@ AlignmentTransform align_estimate(AssociatedPoses& poses, Alignment alignment) {
       const Vec3 ev = Eigen::SelfAdjointEigenSolver<Mat3>(C, Eigen::EigenvaluesOnly).eigenvalues();  // ascending
       a.reference_extent = Vec3(std::sqrt(std::max(ev[2], 0.0)), std::sqrt(std::max(ev[1], 0.0)),
                                 std::sqrt(std::max(ev[0], 0.0)));
-      a.rotation_determined = a.reference_extent[1] >= AlignmentTransform::kMinExtentRatio * a.reference_extent[0];
+      a.rotation_determined = a.reference_extent[1] >= AlignmentTransform::kMinExtentRatio * a.reference_extent[0] &&
+                              a.reference_extent[1] >= AlignmentTransform::kMinExtentOverResidual * fit.rmse;
       break;
     }
   }

@@ -172,11 +172,18 @@ ExtrinsicCalibrationResult calibrate_extrinsic(std::span<const Vec3> X, std::spa
   out.residuals = reprojection_residuals(X, u, P, out.T_cam_lidar);
   // Points behind the camera have no reprojection: the correspondences cannot come from this
   // camera (say, LiDAR points of the opposite side), and no pose explains them.
-  const auto behind = std::count_if(out.residuals.begin(), out.residuals.end(), [](const Vec2& r) { return !r.allFinite(); });
-  if (behind > 0) {
-    throw std::invalid_argument("calibrate_extrinsic: " + std::to_string(behind) + " of " + std::to_string(X.size()) +
-                                " points lie behind the camera with the best pose found; check that the points and "
-                                "pixels correspond (x, y, z in the LiDAR frame, u, v in the image)");
+  std::vector<std::size_t> behind;
+  for (std::size_t i = 0; i < out.residuals.size(); ++i) {
+    if (!out.residuals[i].allFinite()) behind.push_back(i);
+  }
+  if (!behind.empty()) {
+    std::string which;
+    for (std::size_t k = 0; k < std::min<std::size_t>(behind.size(), 5); ++k) which += (k ? ", " : "") + std::to_string(behind[k]);
+    if (behind.size() > 5) which += ", ...";
+    throw std::invalid_argument("calibrate_extrinsic: " + std::to_string(behind.size()) + " of " + std::to_string(X.size()) +
+                                " points lie behind the camera with the best pose found (correspondences " + which +
+                                ", 0-based); check that the points and pixels correspond (x, y, z in the LiDAR "
+                                "frame, u, v in the image)");
   }
   out.rms_px = rms(out.residuals);
   for (const Vec2& r : out.residuals) out.max_px = std::max(out.max_px, r.norm());

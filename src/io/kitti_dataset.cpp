@@ -279,6 +279,7 @@ KittiRawDataset::KittiRawDataset(const fs::path& drive_dir, const KittiRawConfig
   oxts_ = read_oxts_raw(drive_dir);
   t0_unix_ = oxts_.t0_unix;
   T_world_imu_ = oxts_to_poses(oxts_.packets);
+  warn_oxts_jumps(drive_dir / "oxts" / "data", T_world_imu_, warnings_);
   stamps_ = oxts_.t;
   if (oxts_.packets.empty()) throw InputError((drive_dir / "oxts" / "timestamps.txt").string(), "no OXTS stamps");
   info_.has_imu = info_.has_gnss = info_.has_gt_poses = true;

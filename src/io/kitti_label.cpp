@@ -61,9 +61,11 @@ std::vector<KittiLabel> read_kitti_labels(const std::filesystem::path& path) {
     L.h = parse_double(t[10], at, "h");
     L.w = parse_double(t[11], at, "w");
     L.l = parse_double(t[12], at, "l");
-    // DontCare lines carry -1000 placeholders; every other box has a size.
+    // DontCare lines, and the output of 2D-only trackers, fill all three sizes with negative
+    // placeholders (-1, -1000): no 3D box. One or two negative sizes are an error.
+    const bool no_3d = L.h < 0.0 && L.w < 0.0 && L.l < 0.0;
     for (const auto& [v, name, tok] : {std::tuple{L.h, "h", t[10]}, std::tuple{L.w, "w", t[11]}, std::tuple{L.l, "l", t[12]}}) {
-      if (L.type != ObjectClass::DontCare && v < 0.0) {
+      if (!no_3d && v < 0.0) {
         throw InputError(p, li + 1, std::string("field '") + name + "': '" + std::string(tok) + "' is a negative size");
       }
     }

@@ -246,9 +246,7 @@ std::vector<Object3D> read_objects_csv(const fs::path& path) {
     const Where w{p, line};
     auto num = [&](std::size_t k) { return parse_double(tok[k], w, fields[k]); };
     Object3D o;
-    const long long frame = parse_int(tok[0], w, "frame");
-    if (frame < 0) throw InputError(p, line, "field 'frame': negative");
-    o.frame = static_cast<int>(frame);
+    o.frame = io_detail::parse_frame_index(tok[0], w);
     o.id = static_cast<int>(parse_int(tok[1], w, "id"));
     const auto cls = class_from_string(tok[2]);
     if (!cls) throw InputError(p, line, "field 'class': unknown class '" + std::string(tok[2]) + "'");

@@ -4,6 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include "demo.hpp"
+#include "run_output.hpp"
+
 #include "testing/testing.hpp"
 
 namespace liotrack::cli {
@@ -176,6 +181,9 @@ TEST(ConfigBinding, DumpLoadsBackToTheSameValues) {
   c.mode = Mode::Exact;
   c.map.voxel_size = 0.125;
   c.offset = Vec3(-1.5, 0.0, 2.25);
+  // The largest size_t (a "no limit" default, e.g. a cluster's maximum size): a double
+  // cannot carry it, and `liotrack config run`'s dump did not load back.
+  c.threads = std::numeric_limits<std::size_t>::max();
   const std::string yaml = dump_yaml(c);
   EXPECT_NE(yaml.find("# m"), std::string::npos) << yaml;
   OuterConfig d;
@@ -184,6 +192,27 @@ TEST(ConfigBinding, DumpLoadsBackToTheSameValues) {
   EXPECT_EQ(d.mode, Mode::Exact);
   EXPECT_DOUBLE_EQ(d.map.voxel_size, 0.125);
   EXPECT_EQ(d.offset, c.offset);
+  EXPECT_EQ(d.threads, std::numeric_limits<std::size_t>::max());
+  // Integers in other forms, and out of range.
+  apply_yaml(d, YAML::Load("threads: 20.0\nmap: {max_points: -7}"));
+  EXPECT_EQ(d.threads, 20u);
+  EXPECT_EQ(d.map.max_points, -7);
+  EXPECT_THROW(apply_yaml(d, YAML::Load("map: {max_points: 3000000000}")), ConfigError);
+  EXPECT_THROW(apply_yaml(d, YAML::Load("threads: -1")), ConfigError);
+}
+
+TEST(ConfigBinding, TheRunAndDemoDumpsLoadBack) {
+  // `liotrack config run` / `config demo` output given back with --config: both hold a SIZE_MAX
+  // ("no limit", e.g. a cluster's largest size), which failed to load.
+  const std::string run = dump_yaml(RunConfig{});
+  ASSERT_NE(run.find("18446744073709551615"), std::string::npos);
+  RunConfig r;
+  apply_yaml(r, YAML::Load(run));
+  EXPECT_EQ(dump_yaml(r), run);
+  const std::string demo = dump_yaml(DemoConfig{});
+  DemoConfig d;
+  apply_yaml(d, YAML::Load(demo));
+  EXPECT_EQ(dump_yaml(d), demo);
 }
 
 }  // namespace

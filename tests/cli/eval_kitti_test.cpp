@@ -345,6 +345,7 @@ TEST(EvalKitti, AMissingTrackingFileIsNamedBeforeTheOdometryRuns) {
   EXPECT_NE(r.err.find((dir / "kitti" / "training" / "label_02" / "0000.txt").string() + ": missing (tracking sequence 0000)"),
             std::string::npos)
       << r.err;
+  EXPECT_FALSE(fs::exists(dir / "o"));  // nothing written
 }
 
 }  // namespace

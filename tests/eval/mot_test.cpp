@@ -289,7 +289,8 @@ TEST(Mot, KittiTrackingPersonIsTrackEvalsDistractorAndNotLoadedByTheDevkit) {
   EXPECT_EQ(r.clear.fp, 1u);
   EXPECT_EQ(r.clear.ignored_tp, 0u);
   EXPECT_DOUBLE_EQ(r.clear.mota, 0.0);
-  // Person_sitting is the distractor of both: the devkit ignores the match too.
+  // Person_sitting is the devkit's distractor (and, our extension, TrackEval-side too): the
+  // devkit ignores the match.
   seq[0].gt[0].cls = ObjectClass::PersonSitting;
   const ClassMotResult s = eval_car(seq, c);
   EXPECT_EQ(s.clear.fp, 0u);

@@ -153,6 +153,21 @@ TEST(Ape, AlignmentOnANearlyStraightPathReportsTheRollAsUndetermined) {
   none.alignment = Alignment::None;
   EXPECT_NEAR(evaluate_ape(ref, est, none).rotation.max, 0.0, 1e-12);
   EXPECT_TRUE(evaluate_ape(ref, est, none).alignment.rotation_determined);  // no fit, nothing to flag
+
+  // A reference that stands still (a 2 cm circle; extents 0.014 / 0.014 m) with 1 cm of noise
+  // in the estimate: round in shape, so only the residual test catches it.
+  Trajectory still;
+  Trajectory noisy;
+  for (int i = 0; i < 40; ++i) {
+    const double a = 2.0 * std::numbers::pi * i / 40.0;
+    const Vec3 p(0.02 * std::cos(a), 0.02 * std::sin(a), 0.0);
+    still.push_back(0.1 * i, SE3::from_translation(p));
+    noisy.push_back(0.1 * i, SE3::from_translation(p + Vec3(0, 0, i % 2 == 0 ? 0.01 : -0.01)));
+  }
+  const ApeResult s = evaluate_ape(still, noisy, se3);
+  EXPECT_NEAR(s.alignment.reference_extent[0], 0.02 / std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(s.alignment.reference_extent[1], 0.02 / std::sqrt(2.0), 1e-9);
+  EXPECT_FALSE(s.alignment.rotation_determined);
 }
 
 TEST(Ape, Sim3RecoversScale) {

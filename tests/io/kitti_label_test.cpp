@@ -26,7 +26,8 @@ const char* kLabels =
     "1.858523 13.410495 -2.115488\n"
     "\n"
     "3 7 Person_sitting 1 2 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25 0.93\n"
-    "4 8 Person 0 1 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25\n";
+    "4 8 Person 0 1 0.5 1 2 3 4 1.2 0.6 0.8 1 1.7 8 0.25\n"
+    "5 2 Car 0 0 -10 10 20 30 40 -1 -1 -1 -1000 -1000 -1000 -10 0.7\n";  // a 2D-only tracker's line
 
 // Ideal calibration: rectified camera x = -LiDAR y, y = -LiDAR z, z = LiDAR x.
 Camera label_ideal_camera() {
@@ -40,7 +41,7 @@ Camera label_ideal_camera() {
 
 TEST(KittiLabel, ParsesEveryColumn) {
   const auto labels = read_kitti_labels(testing::write_file(testing::temp_dir() / "l.txt", kLabels));
-  ASSERT_EQ(labels.size(), 4u);
+  ASSERT_EQ(labels.size(), 5u);
   EXPECT_EQ(labels[0].type, ObjectClass::DontCare);
   EXPECT_EQ(labels[0].track_id, -1);
   EXPECT_EQ(labels[0].bbox.x2, 245.5);
@@ -72,7 +73,7 @@ void expect_label_error(const std::string& line, const std::string& what) {
     (void)read_kitti_labels(f);
     FAIL() << "no error for " << line;
   } catch (const InputError& e) {
-    EXPECT_EQ(e.line(), 6u) << e.what();
+    EXPECT_EQ(e.line(), 7u) << e.what();
     EXPECT_NE(e.reason().find(what), std::string::npos) << e.what();
   }
 }
@@ -88,6 +89,7 @@ TEST(KittiLabel, BadLinesNameLineAndField) {
   // A corrupt index would make every per-frame consumer allocate gigabytes.
   expect_label_error("2000000000 1 Car 0 0 0 1 2 3 4 1 1 1 1 1 1 0.1", "beyond the largest frame index 1000000");
   expect_label_error("4 1 Car 0 0 0 1 2 3 4 -1.5 1 1 1 1 1 0.1", "field 'h': '-1.5' is a negative size");
+  expect_label_error("4 1 Car 0 0 0 1 2 3 4 1 1 -1 1 1 1 0.1", "field 'l': '-1' is a negative size");
   EXPECT_THROW((void)read_kitti_labels(testing::temp_dir() / "none.txt"), InputError);
 }
 

@@ -66,11 +66,13 @@ struct AlignmentTransform {
   /// se3 / sim3: principal extents of the reference positions of the fit (m, the square roots
   /// of their covariance's eigenvalues, largest first); zero otherwise.
   Vec3 reference_extent = Vec3::Zero();
-  /// False for se3 / sim3 fits on nearly collinear positions (second extent below
-  /// kMinExtentRatio of the first): the rotation about that line is fitted to noise, and so
-  /// are the aligned rotation errors (a straight drive: several degrees that are not there).
+  /// False for se3 / sim3 fits whose positions do not fix the rotation: nearly collinear ones
+  /// (second extent below kMinExtentRatio of the first: the roll about the line is fitted to
+  /// noise; a straight drive shows degrees that are not there), or a reference that hardly
+  /// moves (second extent below kMinExtentOverResidual times the fit's RMS residual).
   bool rotation_determined = true;
   static constexpr double kMinExtentRatio = 0.01;
+  static constexpr double kMinExtentOverResidual = 3.0;
 };
 
 /// Fits the alignment on the pairs and applies it to poses.T_world_est. Umeyama needs >= 3
