@@ -74,6 +74,14 @@ TEST(EvalMotCommand, AnIdGivenTwiceInAFrameNamesTheTracksFile) {
   EXPECT_NE(r.err.find(f.tracks.string() + ": sequence 0 frame 1: track id 5 appears twice (ground truth " + f.gt.string()),
             std::string::npos)
       << r.err;
+  // A ground-truth id twice: the ground-truth file is named.
+  const MotFiles g = mot_files();
+  std::ofstream(g.gt, std::ios::app) << "1 0 Car 0 0 0 100 100 200 200 1.5 1.6 3.9 1 1.7 10 0\n";
+  const ExeResult q = run_exe("eval mot --gt " + g.gt.string() + " --tracks " + g.tracks.string(), g.dir);
+  EXPECT_EQ(q.code, 1);
+  EXPECT_NE(q.err.find(g.gt.string() + ": sequence 0 frame 1: ground-truth id 0 appears twice (tracks " + g.tracks.string()),
+            std::string::npos)
+      << q.err;
 }
 
 // Found by a review of bad inputs (2026-12-15): errors that named no file.
