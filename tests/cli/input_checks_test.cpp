@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "cli_testing.hpp"
+#include "liotrack/io/kitti_calib.hpp"
 #include "testing/testing.hpp"
 
 namespace liotrack::cli {
@@ -29,15 +30,11 @@ TEST(RunInputChecks, AnOutputThatIsAFileAndNegativeFramesAreRefusedBeforeAnyInpu
 TEST(RunInputChecks, AKittiSequenceWithoutSweepsIsAnError) {
   const fs::path root = testing::temp_dir();
   const fs::path tr = root / "training";
-  testing::write_file(tr / "calib" / "0000.txt",
-                      "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
-                      "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
-                      "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 1 0 0 0 0 1 0\n");
-  std::string oxts;
-  for (int i = 0; i < 3; ++i) {
-    oxts += "49 8.4" + std::string(i == 0 ? "" : "0001") + " 100 0 0 0 0 0 0 0 0 0 0 9.81 0 0 9.81 0 0 0 0 0 0 0.5 0.1 4 9 4 4 0\n";
-  }
-  testing::write_file(tr / "oxts" / "0000.txt", oxts);
+  fs::create_directories(tr / "calib");
+  write_kitti_calib(tr / "calib" / "0000.txt", KittiCalib{});
+  std::string packet = "49 8.4 100";  // three packets of a car standing still (30 values each)
+  for (int i = 0; i < 27; ++i) packet += " 0";
+  testing::write_file(tr / "oxts" / "0000.txt", packet + "\n" + packet + "\n" + packet + "\n");
   const ExeResult r = run_exe("run --kitti " + root.string() + " --sequence 0000 --detections none --no-report --out " + (root / "o").string(), root);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("the data set has no LiDAR sweeps"), std::string::npos) << r.err;

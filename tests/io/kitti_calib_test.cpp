@@ -93,15 +93,15 @@ TEST(KittiCalib, BadInput) {
   expect_error(word, "field 'P1[0]': '7x0' is not a number", 2);
   expect_error(std::string(kTrackingSpelling) + "R0_rect: 1 0 0 0 1 0 0 0 1\n", "given twice", 8);
   // Rotations that are not rotations: zeroed, scaled, mirrored.
-  std::string zero = kTrackingSpelling;
-  zero.replace(zero.find("Tr_imu_velo: 1 0 0 -0.8 0 1 0 0.3 0 0 1"), 39, "Tr_imu_velo: 0 0 0 -0.8 0 0 0 0.3 0 0 0");
-  expect_error(zero, "key 'Tr_imu_to_velo': its 3x3 rotation is not a rotation (max |R R^T - I| = 1", 7);
-  std::string scaled = kTrackingSpelling;
-  scaled.replace(scaled.find("R_rect: 1 0 0 0 1 0 0 0 1"), 25, "R_rect: 1.01 0 0 0 1 0 0 0 1");
-  expect_error(scaled, "key 'R0_rect': its 3x3 rotation is not a rotation (max |R R^T - I| = 0.0201", 5);
-  std::string mirrored = kTrackingSpelling;
-  mirrored.replace(mirrored.find("Tr_velo_cam: 0 -1 0"), 19, "Tr_velo_cam: 0 1 0");
-  expect_error(mirrored, "det = -1", 6);
+  const auto replaced = [](const std::string& from, const std::string& to) {
+    std::string s = kTrackingSpelling;
+    return s.replace(s.find(from), from.size(), to);
+  };
+  expect_error(replaced("Tr_imu_velo: 1 0 0 -0.8 0 1 0 0.3 0 0 1", "Tr_imu_velo: 0 0 0 -0.8 0 0 0 0.3 0 0 0"),
+               "key 'Tr_imu_to_velo': its 3x3 rotation is not a rotation (max |R R^T - I| = 1", 7);
+  expect_error(replaced("R_rect: 1 0", "R_rect: 1.01 0"),
+               "key 'R0_rect': its 3x3 rotation is not a rotation (max |R R^T - I| = 0.0201", 5);
+  expect_error(replaced("Tr_velo_cam: 0 -1 0", "Tr_velo_cam: 0 1 0"), "det = -1", 6);
   EXPECT_THROW((void)read_kitti_calib(testing::temp_dir() / "missing.txt"), InputError);
 }
 

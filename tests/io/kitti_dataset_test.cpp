@@ -120,17 +120,19 @@ TEST(KittiTrackingDataset, BadConfigAndMissingParts) {
   }
 }
 
+// The calibration of the hand-built tracking roots below: P2 700 px, LiDAR x = camera z.
+const char* const kHandCalib =
+    "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
+    "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
+    "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 1 0 0 0 0 1 0\n";
+
 // A GPS jump in the OXTS packets (0.01 deg of latitude, 1.1 km, within one frame) and a
 // sequence without OXTS are reported (both were silent before).
 TEST(KittiTrackingDataset, OxtsJumpsAndMissingOxtsAreReported) {
   const auto root = testing::temp_dir();
   const auto tr = root / "training";
-  const std::string calib =
-      "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
-      "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
-      "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 1 0 0 0 0 1 0\n";
-  testing::write_file(tr / "calib" / "0007.txt", calib);
-  testing::write_file(tr / "calib" / "0008.txt", calib);
+  testing::write_file(tr / "calib" / "0007.txt", kHandCalib);
+  testing::write_file(tr / "calib" / "0008.txt", kHandCalib);
   std::string oxts;
   for (const char* lat : {"49", "49.00001", "49.01001", "49.01002"}) {
     oxts += std::string(lat) + " 8.4 100 0 0 0 0 0 0 0 0 0 0 9.81 0 0 9.81 0 0 0 0 0 0 0.5 0.1 4 9 4 4 0\n";
@@ -157,10 +159,7 @@ TEST(KittiTrackingDataset, OxtsJumpsAndMissingOxtsAreReported) {
 TEST(KittiTrackingDataset, MissingSweepsAreADocumentedSkip) {
   const auto root = testing::temp_dir();
   const auto tr = root / "training";
-  testing::write_file(tr / "calib" / "0007.txt",
-                      "P0: 1 0 0 0 0 1 0 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\nP2: 700 0 600 0 0 700 180 0 0 0 1 0\n"
-                      "P3: 1 0 0 0 0 1 0 0 0 0 1 0\nR_rect: 1 0 0 0 1 0 0 0 1\n"
-                      "Tr_velo_cam: 0 -1 0 0 0 0 -1 0 1 0 0 0\nTr_imu_velo: 1 0 0 -1 0 1 0 0 0 0 1 0\n");
+  testing::write_file(tr / "calib" / "0007.txt", kHandCalib);
   std::string oxts;
   for (int i = 0; i < 3; ++i) {
     oxts += "49 8.4" + std::string(i == 0 ? "" : "0001") + " 100 0 0 0 0 0 0 0 0 0 0 9.81 0 0 9.81 0 0 0 0 0 0 0.5 0.1 4 9 4 4 0\n";
