@@ -48,7 +48,7 @@ void add_convert_source(CLI::App& parent, const std::string& name, const std::st
   auto* cmd = parent.add_subcommand(name, help);
   add_options(*cmd, *o);
   cmd->add_option("--frames", o->input.frames, "convert the first N frames (0 = all)")->check(CLI::Range(0, 1000000));
-  cmd->add_option("--out-bag", o->out_bag, "the bag to write")->required();
+  cmd->add_option("--out-bag", o->out_bag, "the bag to write")->required()->check(output_file());
   add_common_options(*cmd, o->common);
   add_config_help<ConvertRunConfig>(*cmd);
   const bool kitti_tracking = name == "kitti";

@@ -85,7 +85,7 @@ void register_eval_traj(CLI::App& parent) {
   cmd->add_option("--est", o->est, "estimated trajectory (TUM, or KITTI 3x4 poses)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--gt-times", o->gt_times, "times file of a KITTI-format reference")->check(CLI::ExistingFile);
   cmd->add_option("--est-times", o->est_times, "times file of a KITTI-format estimate")->check(CLI::ExistingFile);
-  cmd->add_option("--json", o->json, "write every number as JSON to this file");
+  cmd->add_option("--json", o->json, "write every number as JSON to this file")->check(output_file());
   add_common_options(*cmd, o->common);
   add_config_help<EvalTrajConfig>(*cmd);
   cmd->callback([o] {
@@ -185,7 +185,7 @@ void register_eval_mot(CLI::App& parent) {
                   "frames of each sequence, one per --gt file (the seqmap's length; default: the largest frame "
                   "index in the two files + 1)")
       ->check(CLI::Range(1, 1000001));
-  cmd->add_option("--json", o->json, "write every number as JSON to this file");
+  cmd->add_option("--json", o->json, "write every number as JSON to this file")->check(output_file());
   add_common_options(*cmd, o->common);
   add_config_help<EvalMotConfig>(*cmd);
   cmd->callback([o] {

@@ -47,7 +47,8 @@ void register_run(CLI::App& app) {
   cmd->add_flag("--no-report", o->no_report, "skip the HTML report");
   cmd->add_option("--out-bag", o->out_bag,
                   "also write the results as a ROS 1 bag: odometry, path, de-skewed sweeps, map, tracks, tf "
-                  "(topics: out_bag.*)");
+                  "(topics: out_bag.*)")
+      ->check(output_file());
   add_common_options(*cmd, o->common);
   add_config_help<RunConfig>(*cmd);
   cmd->callback([o] {

@@ -20,6 +20,16 @@ CLI::Validator output_folder() {
       "FOLDER");
 }
 
+CLI::Validator output_file() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        std::error_code ec;
+        if (std::filesystem::is_directory(path, ec)) return "'" + path + "' is a folder, not a file";
+        return {};
+      },
+      "FILE");
+}
+
 void add_common_options(CLI::App& cmd, CommonOptions& opts) {
   cmd.add_option("--config", opts.config_files, "YAML configuration file(s), applied in order")
       ->check(CLI::ExistingFile);

@@ -27,6 +27,8 @@ void add_common_options(CLI::App& cmd, CommonOptions& opts);
 /// Validator of an output folder: it may exist (as a folder) or not (it is created), but not as
 /// a file; checked while parsing, before any input is read.
 CLI::Validator output_folder();
+/// Validator of an output file: not an existing folder (checked while parsing).
+CLI::Validator output_file();
 
 /// Configures spdlog from --verbose/--quiet (stderr, no timestamps).
 void setup_logging(const CommonOptions& opts);

@@ -79,6 +79,7 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
       {{"Tr_imu_to_velo", "Tr_imu_velo"}, 12},
   }};
   std::array<std::size_t, 7> found_line{};
+  std::array<std::string, 7> found_name;  // the file's spelling
   const auto lines = io_detail::split_lines(text);
   for (std::size_t li = 0; li < lines.size(); ++li) {
     const std::string_view line = io_detail::trim(lines[li]);
@@ -113,6 +114,7 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
             tokens[t], where, std::string(name) + "[" + std::to_string(t) + "]"));
       }
       found_line[k] = li + 1;
+      found_name[k] = std::string(name);
     }
   }
   for (std::size_t k = 0; k < keys.size(); ++k) {
@@ -138,8 +140,7 @@ KittiCalib read_kitti_calib(const std::filesystem::path& path) {
     if (!(off <= 1e-3) || !(R.determinant() > 0.0)) {
       char buf[96];
       std::snprintf(buf, sizeof(buf), "max |R R^T - I| = %.3g, det = %.3g", off, R.determinant());
-      throw InputError(p, found_line[k], "key '" + std::string(keys[k].names[0]) +
-                                             "': its 3x3 rotation is not a rotation (" + buf + ")");
+      throw InputError(p, found_line[k], "key '" + found_name[k] + "': its 3x3 rotation is not a rotation (" + buf + ")");
     }
   }
   return calib;

@@ -95,6 +95,10 @@ TEST(EvalTrajCommand, StampsThatNeverMeetNameBothFilesAndTheirSpans) {
   }
   const fs::path g = testing::write_file(dir / "gt.tum", gt);
   const fs::path e = testing::write_file(dir / "est.tum", est);
+  // A --json path that is a folder is refused before anything runs.
+  const ExeResult folder = run_exe("eval traj --gt " + g.string() + " --est " + e.string() + " --json " + dir.string(), dir);
+  EXPECT_NE(folder.code, 0);
+  EXPECT_NE(folder.err.find("is a folder, not a file"), std::string::npos) << folder.err;
   const ExeResult r = run_exe("eval traj --gt " + g.string() + " --est " + e.string(), dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find(e.string() + ": associate: no matching timestamps"), std::string::npos) << r.err;

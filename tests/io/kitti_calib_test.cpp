@@ -98,9 +98,9 @@ TEST(KittiCalib, BadInput) {
     return s.replace(s.find(from), from.size(), to);
   };
   expect_error(replaced("Tr_imu_velo: 1 0 0 -0.8 0 1 0 0.3 0 0 1", "Tr_imu_velo: 0 0 0 -0.8 0 0 0 0.3 0 0 0"),
-               "key 'Tr_imu_to_velo': its 3x3 rotation is not a rotation (max |R R^T - I| = 1", 7);
+               "key 'Tr_imu_velo': its 3x3 rotation is not a rotation (max |R R^T - I| = 1", 7);
   expect_error(replaced("R_rect: 1 0", "R_rect: 1.01 0"),
-               "key 'R0_rect': its 3x3 rotation is not a rotation (max |R R^T - I| = 0.0201", 5);
+               "key 'R_rect': its 3x3 rotation is not a rotation (max |R R^T - I| = 0.0201", 5);
   expect_error(replaced("Tr_velo_cam: 0 -1 0", "Tr_velo_cam: 0 1 0"), "det = -1", 6);
   EXPECT_THROW((void)read_kitti_calib(testing::temp_dir() / "missing.txt"), InputError);
 }
