@@ -148,6 +148,13 @@ KittiTrackingDataset::KittiTrackingDataset(const fs::path& root, const std::stri
       const fs::path file = root / "detections" / ("pointrcnn_" + cls) / (sequence + ".txt");
       if (!io_detail::is_file(file)) throw InputError(file.string(), "missing detection file (detections = pointrcnn)");
       const auto dets = read_kitti_detections(file, camera);
+      // The folder names the class; a code of another class is kept as it says, and reported.
+      const auto folder_cls = class_from_string(cls);
+      const auto other = std::count_if(dets.begin(), dets.end(), [&](const Object3D& o) { return o.cls != folder_cls; });
+      if (other > 0) {
+        warn(warnings_, file.string() + ": " + std::to_string(other) + " of " + std::to_string(dets.size()) +
+                            " detections carry the type code of another class than " + cls + " (kept as coded)");
+      }
       all.insert(all.end(), dets.begin(), dets.end());
     }
     detections_ = group_by_frame(all);

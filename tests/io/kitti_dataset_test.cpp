@@ -154,6 +154,27 @@ TEST(KittiTrackingDataset, OxtsJumpsAndMissingOxtsAreReported) {
   EXPECT_EQ(none.size(), 1u);  // the frames of the labels
 }
 
+// A detection of the Car file that says Pedestrian (type code 1) is kept as coded, with a warning.
+TEST(KittiTrackingDataset, DetectionsOfAnotherClassThanTheirFileAreReported) {
+  const auto root = testing::temp_dir();
+  testing::write_file(root / "training" / "calib" / "0008.txt", kHandCalib);
+  testing::write_file(root / "training" / "label_02" / "0008.txt", "0 3 Car 0 0 0 10 20 30 40 1.5 1.6 4 0 1.5 10 0\n");
+  testing::write_file(root / "detections" / "pointrcnn_Car" / "0008.txt",
+                      "0,2,100,100,200,200,5.0,1.5,1.6,3.9,1.0,1.7,10.0,0.1,0.0\n"
+                      "0,1,300,100,350,200,4.0,1.7,0.6,0.8,3.0,1.7,10.0,0.1,0.0\n");
+  KittiDatasetConfig cfg;
+  cfg.detections = KittiDetectionSource::PointRcnn;
+  cfg.classes = {"Car"};
+  std::vector<std::string> warnings;
+  const KittiTrackingDataset ds(root, "0008", cfg, [&](const std::string& w) { warnings.push_back(w); });
+  const std::string want = "pointrcnn_Car/0008.txt: 1 of 2 detections carry the type code of another class than Car";
+  EXPECT_EQ(std::count_if(warnings.begin(), warnings.end(), [&](const std::string& w) { return w.find(want) != std::string::npos; }),
+            1);
+  const Frame f = ds.frame(0);
+  ASSERT_EQ(f.detections.size(), 2u);
+  EXPECT_EQ(f.detections[1].cls, ObjectClass::Pedestrian);
+}
+
 // A hand-built tracking root: 3 OXTS frames but sweeps 000000 and 000002 only (000001 is
 // missing), a label file and one truncated sweep later on.
 TEST(KittiTrackingDataset, MissingSweepsAreADocumentedSkip) {
