@@ -139,8 +139,6 @@ void add_rows(const ObstacleEvaluation& ev, std::vector<std::vector<std::string>
   for (const auto& r : ev.by_range) add(r);
 }
 
-}  // namespace
-
 // A COCO file's boxes whose image_id names no frame of the data set are reported, not used.
 std::vector<Detection2D> boxes_of_frames(std::vector<Detection2D> boxes, std::size_t frames, const std::string& file) {
   const auto outside = std::erase_if(boxes, [&](const Detection2D& d) {
@@ -151,6 +149,8 @@ std::vector<Detection2D> boxes_of_frames(std::vector<Detection2D> boxes, std::si
   }
   return boxes;
 }
+
+}  // namespace
 
 void register_fuse(CLI::App& app) {
   struct Opts {
