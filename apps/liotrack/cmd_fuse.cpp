@@ -139,17 +139,6 @@ void add_rows(const ObstacleEvaluation& ev, std::vector<std::vector<std::string>
   for (const auto& r : ev.by_range) add(r);
 }
 
-// A COCO file's boxes whose image_id names no frame of the data set are reported, not used.
-std::vector<Detection2D> boxes_of_frames(std::vector<Detection2D> boxes, std::size_t frames, const std::string& file) {
-  const auto outside = std::erase_if(boxes, [&](const Detection2D& d) {
-    return d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= frames;
-  });
-  if (outside > 0) {
-    spdlog::warn("fuse: {}: {} boxes have an image_id outside the {} frames; not used", file, outside, frames);
-  }
-  return boxes;
-}
-
 }  // namespace
 
 void register_fuse(CLI::App& app) {
@@ -204,7 +193,7 @@ void register_fuse(CLI::App& app) {
         CocoReadOptions ro;
         ro.image_width = cam.width;
         ro.image_height = cam.height;
-        index.emplace(boxes_of_frames(read_coco_detections(o->boxes, ro, warn), k->size(), o->boxes));
+        index.emplace(boxes_within_frames(read_coco_detections(o->boxes, ro, warn), k->size(), o->boxes, warn));
       }
       data = std::move(k);
     } else {
@@ -213,7 +202,7 @@ void register_fuse(CLI::App& app) {
         throw CLI::ValidationError("--boxes", o->boxes + " needs --kitti (--sim uses detections_2d.json or FILE.json)");
       }
       if (!o->boxes.empty()) {
-        index.emplace(boxes_of_frames(read_coco_detections(o->boxes, {}, warn), data->size(), o->boxes));
+        index.emplace(boxes_within_frames(read_coco_detections(o->boxes, {}, warn), data->size(), o->boxes, warn));
       }
     }
     if (!data->calibration().camera) throw InputError(is_kitti ? o->kitti : o->sim, "the data set has no camera");

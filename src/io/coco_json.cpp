@@ -78,6 +78,18 @@ void CocoReadOptions::validate() const {
   require((image_width == 0) == (image_height == 0), "image_width", "give both image sizes or neither");
 }
 
+std::vector<Detection2D> boxes_within_frames(std::vector<Detection2D> boxes, std::size_t frames,
+                                             const std::string& file, const WarningSink& warnings) {
+  const auto outside = std::erase_if(boxes, [&](const Detection2D& d) {
+    return d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= frames;
+  });
+  if (outside > 0) {
+    warn(warnings, file + ": " + std::to_string(outside) + " boxes have an image_id outside the " +
+                       std::to_string(frames) + " frames; not used");
+  }
+  return boxes;
+}
+
 std::vector<Detection2D> read_coco_detections(const std::filesystem::path& path, const CocoReadOptions& options,
                                               const WarningSink& warnings) {
   options.validate();

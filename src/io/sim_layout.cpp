@@ -334,17 +334,9 @@ SimLayoutDataset::SimLayoutDataset(const fs::path& dir, const WarningSink& warni
     CocoReadOptions opt;
     opt.image_width = meta_.image_width;
     opt.image_height = meta_.image_height;
-    std::size_t outside = 0;
-    for (const auto& d : read_coco_detections(dir / "detections_2d.json", opt, warnings)) {
-      if (d.image_id < 0 || static_cast<std::size_t>(d.image_id) >= n) {
-        ++outside;
-        continue;
-      }
+    const fs::path file = dir / "detections_2d.json";
+    for (const auto& d : boxes_within_frames(read_coco_detections(file, opt, warnings), n, file.string(), warnings)) {
       detections_2d_[static_cast<std::size_t>(d.image_id)].push_back(d);
-    }
-    if (outside > 0) {
-      warn(warnings, (dir / "detections_2d.json").string() + ": " + std::to_string(outside) +
-                         " boxes have an image_id outside the " + std::to_string(n) + " frames; not used");
     }
   }
 }

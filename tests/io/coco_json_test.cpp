@@ -75,6 +75,24 @@ void expect_error(const std::string& json, const std::string& what) {
   }
 }
 
+TEST(CocoJson, BoxesOfFramesThatDoNotExistAreDroppedWithOneWarning) {
+  std::vector<Detection2D> boxes(4);
+  boxes[0].image_id = 0;
+  boxes[1].image_id = -7;
+  boxes[2].image_id = 9;
+  boxes[3].image_id = 10;  // one past the last of 10 frames
+  std::vector<std::string> warnings;
+  const auto kept = boxes_within_frames(boxes, 10, "b.json", [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_EQ(kept[0].image_id, 0);
+  EXPECT_EQ(kept[1].image_id, 9);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "b.json: 2 boxes have an image_id outside the 10 frames; not used");
+  warnings.clear();
+  EXPECT_EQ(boxes_within_frames(kept, 10, "b.json", [&](const std::string& w) { warnings.push_back(w); }).size(), 2u);
+  EXPECT_TRUE(warnings.empty());
+}
+
 TEST(CocoJson, MissingAndWrongFieldsNameTheEntry) {
   const std::string ok = R"({"image_id": 1, "bbox": [1, 2, 3, 4], "score": 0.5, "category_id": 1})";
   expect_error("[" + ok + R"(, {"bbox": [1, 2, 3, 4], "score": 0.5, "category_id": 1}])",

@@ -17,6 +17,7 @@
 
 #include <filesystem>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "liotrack/core/warnings.hpp"
@@ -44,6 +45,12 @@ struct CocoReadOptions {
 /// is an InputError too.
 std::vector<Detection2D> read_coco_detections(const std::filesystem::path& path, const CocoReadOptions& options = {},
                                               const WarningSink& warnings = {});
+
+/// Removes the boxes whose image_id names no frame of a sequence of `frames` frames (outside
+/// [0, frames)) and, when there are any, reports their count once through `warnings`, naming
+/// `file`. Returns the boxes kept.
+std::vector<Detection2D> boxes_within_frames(std::vector<Detection2D> boxes, std::size_t frames,
+                                             const std::string& file, const WarningSink& warnings);
 
 /// Writes the results layout (an array), with "category" when non-empty and "track_id" when
 /// >= 0. Numbers read back exactly.
